@@ -45,6 +45,7 @@
 //! assert!((tf.dc_gain() - 1.0 / 200.0).abs() < 1e-15);
 //! ```
 
+pub mod block_solve;
 pub mod derivatives;
 pub mod model;
 pub mod params;
@@ -113,6 +114,7 @@ pub use num_dual;
 /// Paths the generated code uses. Not public API.
 #[doc(hidden)]
 pub mod __private {
+    pub use crate::block_solve::solve_spd;
     pub use crate::model::{
         Equations, Model, Power, Spring, Structure, TrainInfo, VariantInfo, VariantVisitor,
     };

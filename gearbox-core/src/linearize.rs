@@ -445,15 +445,16 @@ pub(crate) mod test_models {
 
         fn structure(&self, p: &[f64]) -> Structure {
             let r = p[6] / p[5];
-            Structure {
-                speed_states: vec![0, 2],
-                inertia: vec![p[0], p[1] * r * r + p[2]],
-                springs: vec![Spring {
-                    state: 1,
+            Structure::new(
+                vec![0, 2],
+                vec![p[0], p[1] * r * r + p[2]],
+                &[],
+                vec![Spring {
+                    state: Some(1),
                     stiffness: p[3],
                     w: vec![1.0, -r],
                 }],
-            }
+            )
         }
     }
 }

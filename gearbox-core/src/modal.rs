@@ -67,9 +67,10 @@ pub struct ModalAnalysis {
     pub modes: Vec<Mode>,
 }
 
-/// `M = diag(inertia)` over the speed coordinates.
+/// The mass matrix `M` over the speed coordinates (`diag(inertia)` unless a block has
+/// several degrees of freedom).
 pub fn mass_matrix(s: &Structure) -> DMatrix<f64> {
-    DMatrix::from_diagonal(&nalgebra::DVector::from_column_slice(&s.inertia))
+    s.mass.clone()
 }
 
 /// `K = Σ k wᵀw` over the speed coordinates.
@@ -107,12 +108,36 @@ fn validate(s: &Structure) -> Result<(), AnalysisError> {
             ),
         });
     }
+    if s.mass.nrows() != n || s.mass.ncols() != n {
+        return Err(AnalysisError::Dimension {
+            context: CTX,
+            what: "mass matrix",
+            got: format!("{}×{}", s.mass.nrows(), s.mass.ncols()),
+            expected: format!("{n}×{n} (one row per speed state)"),
+        });
+    }
+    if (0..n).any(|i| s.mass[(i, i)] != s.inertia[i])
+        || (0..n).any(|i| {
+            (0..i).any(|j| s.mass[(i, j)] != s.mass[(j, i)] || !s.mass[(i, j)].is_finite())
+        })
+    {
+        return Err(AnalysisError::InvalidArgument {
+            name: "mass",
+            context: CTX,
+            reason: "the mass matrix must be symmetric and finite, with `inertia` as its diagonal"
+                .into(),
+        });
+    }
+    let at = |sp: &crate::model::Spring| match sp.state {
+        Some(st) => format!("spring at state {st}"),
+        None => "spring closing a loop".into(),
+    };
     for sp in &s.springs {
         if sp.w.len() != n {
             return Err(AnalysisError::Dimension {
                 context: CTX,
                 what: "spring direction w",
-                got: format!("{} entries (spring at state {})", sp.w.len(), sp.state),
+                got: format!("{} entries ({})", sp.w.len(), at(sp)),
                 expected: format!("{n} (one per speed state)"),
             });
         }
@@ -122,8 +147,10 @@ fn validate(s: &Structure) -> Result<(), AnalysisError> {
                 name: "springs",
                 context: CTX,
                 reason: format!(
-                    "spring at state {}: stiffness {} and direction {:?} must be finite, stiffness ≥ 0",
-                    sp.state, sp.stiffness, sp.w
+                    "{}: stiffness {} and direction {:?} must be finite, stiffness ≥ 0",
+                    at(sp),
+                    sp.stiffness,
+                    sp.w
                 ),
             });
         }
@@ -168,8 +195,34 @@ pub fn undamped_modes(
         });
     }
     let k = stiffness_matrix(structure);
-    let inv_sqrt: Vec<f64> = structure.inertia.iter().map(|m| 1.0 / m.sqrt()).collect();
-    let ks = DMatrix::from_fn(n, n, |i, j| inv_sqrt[i] * k[(i, j)] * inv_sqrt[j]);
+    // Reduce K φ = ω² M φ to a standard symmetric problem: with M = L Lᵀ (Cholesky),
+    // (L⁻¹ K L⁻ᵀ) v = ω² v and φ = L⁻ᵀ v. A diagonal M (every block of one degree of
+    // freedom) has L = M^{1/2}, done by scaling.
+    let diagonal = (0..n).all(|i| (0..n).all(|j| i == j || structure.mass[(i, j)] == 0.0));
+    let (ks, back): (DMatrix<f64>, DMatrix<f64>) = if diagonal {
+        let inv_sqrt: Vec<f64> = structure.inertia.iter().map(|m| 1.0 / m.sqrt()).collect();
+        (
+            DMatrix::from_fn(n, n, |i, j| inv_sqrt[i] * k[(i, j)] * inv_sqrt[j]),
+            DMatrix::from_diagonal(&nalgebra::DVector::from_vec(inv_sqrt)),
+        )
+    } else {
+        let chol = nalgebra::Cholesky::new(structure.mass.clone()).ok_or_else(|| {
+            AnalysisError::InvalidArgument {
+                name: "mass",
+                context: "undamped modes",
+                reason: "the mass matrix is not positive definite".into(),
+            }
+        })?;
+        let l = chol.l();
+        let linv = l.clone().try_inverse().ok_or(AnalysisError::EigenFailed {
+            what: "Cholesky factor of M",
+            n,
+            context: "undamped modes",
+        })?;
+        let ks = &linv * &k * linv.transpose();
+        let ks = (&ks + ks.transpose()) * 0.5;
+        (ks, linv.transpose())
+    };
     let eig =
         SymmetricEigen::try_new(ks, f64::EPSILON, 100 * n).ok_or(AnalysisError::EigenFailed {
             what: "M^{-1/2} K M^{-1/2}",
@@ -187,7 +240,11 @@ pub fn undamped_modes(
             let rigid = lam <= tol;
             let omega = if rigid { 0.0 } else { lam.sqrt() };
             let mut shape: Vec<f64> = (0..n)
-                .map(|i| inv_sqrt[i] * eig.eigenvectors[(i, c)])
+                .map(|i| {
+                    (0..n)
+                        .map(|j| back[(i, j)] * eig.eigenvectors[(j, c)])
+                        .sum()
+                })
                 .collect();
             let amax = shape.iter().fold(0.0_f64, |a, v| a.max(v.abs()));
             let imax = shape.iter().position(|v| v.abs() == amax).unwrap_or(0);
@@ -316,22 +373,23 @@ mod tests {
     fn two_mass_chain_against_the_analytic_modes() {
         // ground —k— m —k— m: ω² = (k/m)(3 ∓ √5)/2, shapes [1, φ] with φ = (1 ± √5)/2.
         let (k, m) = (400.0_f64, 4.0_f64);
-        let s = Structure {
-            speed_states: vec![0, 1],
-            inertia: vec![m, m],
-            springs: vec![
+        let s = Structure::new(
+            vec![0, 1],
+            vec![m, m],
+            &[],
+            vec![
                 Spring {
-                    state: 2,
+                    state: Some(2),
                     stiffness: k,
                     w: vec![1.0, 0.0],
                 },
                 Spring {
-                    state: 3,
+                    state: Some(3),
                     stiffness: k,
                     w: vec![1.0, -1.0],
                 },
             ],
-        };
+        );
         let modal = undamped_modes(&s, Normalization::State(0)).unwrap();
         let sq5 = 5f64.sqrt();
         let expect = [
@@ -345,23 +403,20 @@ mod tests {
             assert!((mode.shape[1] - ratio).abs() < 1e-13, "{:?}", mode.shape);
         }
         // A single inertia on a spring to ground: ω = √(k/J).
-        let s = Structure {
-            speed_states: vec![3],
-            inertia: vec![2.0],
-            springs: vec![Spring {
-                state: 0,
+        let s = Structure::new(
+            vec![3],
+            vec![2.0],
+            &[],
+            vec![Spring {
+                state: Some(0),
                 stiffness: 50.0,
                 w: vec![1.0],
             }],
-        };
+        );
         let modal = undamped_modes(&s, Normalization::MaxAbs).unwrap();
         assert!((modal.modes[0].omega - 5.0).abs() < 1e-14);
         // No springs: every mode is rigid.
-        let s = Structure {
-            speed_states: vec![0, 1],
-            inertia: vec![1.0, 2.0],
-            springs: vec![],
-        };
+        let s = Structure::new(vec![0, 1], vec![1.0, 2.0], &[], vec![]);
         assert!(
             undamped_modes(&s, Normalization::MaxAbs)
                 .unwrap()
@@ -373,24 +428,21 @@ mod tests {
 
     #[test]
     fn invalid_structures_are_typed_errors() {
-        let bad = Structure {
-            speed_states: vec![0, 1],
-            inertia: vec![1.0, 0.0],
-            springs: vec![],
-        };
+        let bad = Structure::new(vec![0, 1], vec![1.0, 0.0], &[], vec![]);
         assert!(matches!(
             undamped_modes(&bad, Normalization::MaxAbs),
             Err(AnalysisError::InvalidArgument { .. })
         ));
-        let bad = Structure {
-            speed_states: vec![0],
-            inertia: vec![1.0],
-            springs: vec![Spring {
-                state: 1,
+        let bad = Structure::new(
+            vec![0],
+            vec![1.0],
+            &[],
+            vec![Spring {
+                state: Some(1),
                 stiffness: 1.0,
                 w: vec![1.0, 2.0],
             }],
-        };
+        );
         assert!(matches!(
             undamped_modes(&bad, Normalization::MaxAbs),
             Err(AnalysisError::Dimension { .. })

@@ -143,6 +143,12 @@ pub fn eval(expr: &Expr, lookup: &dyn Fn(&str) -> Option<f64>) -> Option<f64> {
             let arg = |i: usize| m.args.iter().nth(i).and_then(number);
             match (m.method.to_string().as_str(), m.args.len()) {
                 ("sqrt", 0) => Some(x.sqrt()),
+                ("cos", 0) => Some(x.cos()),
+                ("sin", 0) => Some(x.sin()),
+                ("tan", 0) => Some(x.tan()),
+                ("exp", 0) => Some(x.exp()),
+                ("ln", 0) => Some(x.ln()),
+                ("abs", 0) => Some(x.abs()),
                 ("powi", 1) => Some(x.powi(arg(0)? as i32)),
                 ("powf", 1) => Some(x.powf(arg(0)?)),
                 ("recip", 0) => Some(1.0 / x),

@@ -5,33 +5,15 @@
 use proc_macro2::TokenStream;
 use quote::quote;
 
-use crate::ast;
 use crate::expand::variant_ident;
+use crate::model::Train;
 
-pub fn stubs(input: &ast::Input, variants: &[(String, usize)]) -> TokenStream {
-    let krate = &input.krate;
-    let t = &input.train;
-    let vis = &t.vis;
-    let name = &t.name;
-    let mut params: Vec<&syn::Ident> = Vec::new();
-    for item in &t.items {
-        if let ast::Item::Param(p) = item
-            && !params.iter().any(|q| **q == p.name)
-        {
-            params.push(&p.name);
-        }
-    }
-    let mut names: Vec<(String, usize)> = variants.to_vec();
-    for item in &t.items {
-        if let ast::Item::Mesh(m) = item {
-            for tr in &m.treatments {
-                let k = tr.kind.to_string();
-                if !names.iter().any(|(n, _)| *n == k) {
-                    names.push((k, 1));
-                }
-            }
-        }
-    }
+pub fn stubs(train: &Train) -> TokenStream {
+    let krate = &train.krate;
+    let vis = &train.vis;
+    let name = &train.name;
+    let params: Vec<&syn::Ident> = train.params.iter().map(|p| &p.name).collect();
+    let names: Vec<(String, usize)> = train.variant_names().into_iter().map(|v| (v, 1)).collect();
     let types = names.iter().map(|(v, n)| {
         let ty = variant_ident(v);
         quote! {

@@ -1,10 +1,19 @@
 //! # gearbox-macros
 //!
-//! The `gear_train!` proc macro of gearbox: a gear train declared in Rust source is parsed
-//! (`ast.rs`; `chain.rs` then unrolls each `chain` into ordinary bodies and shafts), checked
-//! and derived (`check.rs`: names, every rule, rigid meshes into clusters, states, outputs),
-//! and generated as straight-line Rust generic over the scalar type (`expand.rs`); a
-//! declaration with errors still emits its types (`fallback.rs`).
+//! The `gear_train!` proc macro of gearbox. A gear train declared in Rust source goes
+//! through four phases:
+//!
+//! 1. **parse** (`ast.rs`, `parse.rs`; `chain.rs` then unrolls each `chain` into ordinary
+//!    bodies and shafts): syntax only, spans kept;
+//! 2. **resolve** (`resolve/`): every name looked up once into the resolved train of
+//!    `model.rs`, treatments as what they contribute (constraint rows, contact springs);
+//! 3. **derive** (`derive/`, with `linalg.rs`): per variant, constraint blocks with their
+//!    independent speeds and `Ω = Tν`, a basis of independent deflections, the states and the
+//!    outputs in them; **check** (`check.rs`): one function per rule over what the first
+//!    phases recorded;
+//! 4. **expand** (`expand/`): straight-line Rust generic over the scalar type, which cannot
+//!    fail; a declaration with errors still emits its types (`fallback.rs`).
+//!
 //! Users write it as `gearbox::gear_train!` (or `gearbox_core::gear_train!`), which passes
 //! the crate path; the grammar reference is on [`gear_train_impl`].
 //!
@@ -31,9 +40,14 @@ mod ast;
 mod chain;
 mod check;
 mod ctxt;
+mod derive;
 mod expand;
 mod expr;
 mod fallback;
+mod linalg;
+mod model;
+mod parse;
+mod resolve;
 mod sym;
 
 use proc_macro2::TokenStream;
@@ -46,20 +60,24 @@ fn expand(input: TokenStream) -> TokenStream {
     };
     chain::unroll(&mut input.train);
     let cx = ctxt::Ctxt::new();
-    let train = check::check(&input, &cx);
-    match (cx.check(), train) {
-        (Ok(()), Some(train)) => expand::train(&train),
-        (Err(e), train) => {
-            let done: Vec<(String, usize)> = train
-                .map(|t| {
-                    t.variants
-                        .iter()
-                        .map(|v| (v.name.clone(), v.states.len()))
-                        .collect()
-                })
-                .unwrap_or_default();
+    let train = resolve::resolve(&input, &cx);
+    check::train(&train, &input.train, &cx);
+    let variants = if cx.has_errors() {
+        None
+    } else {
+        match derive::derive(&train) {
+            Ok(v) => Some(v),
+            Err(problems) => {
+                check::problems(&problems, &cx);
+                None
+            }
+        }
+    };
+    match (cx.check(), variants) {
+        (Ok(()), Some(variants)) => expand::train(&train, &variants),
+        (Err(e), _) => {
             let mut out = e.to_compile_error();
-            out.extend(fallback::stubs(&input, &done));
+            out.extend(fallback::stubs(&train));
             out
         }
         (Ok(()), None) => TokenStream::new(),

@@ -1,0 +1,478 @@
+//! The bodies of the generated functions, as symbols printed both as code and as text:
+//! the bindings every function shares (parameters, values, inputs, states, ratios, block
+//! masses), element rates and forces, the derivatives, energy and power.
+
+use proc_macro2::TokenStream;
+use quote::{format_ident, quote};
+
+use crate::derive::{Block, SpringRole, State, Variant, outputs::state_sym};
+use crate::expr;
+use crate::model::{ElemKind, Train};
+use crate::sym::Sym;
+
+/// Everything the generated functions share: parameter, input and state bindings, element
+/// values, ratios and block masses.
+pub struct Prelude {
+    pub params: TokenStream,
+    pub values: TokenStream,
+    pub inputs: TokenStream,
+    pub states: TokenStream,
+    pub ratios: TokenStream,
+    pub masses: TokenStream,
+}
+
+/// The symbols of a block's mass matrix entries `(i, j)`, `i ≤ j`.
+pub fn mass_sym(train: &Train, v: &Variant, c: usize, i: usize, j: usize) -> Sym {
+    let bl = &v.blocks[c];
+    let mut terms: Vec<Sym> = Vec::new();
+    for &b in &bl.members {
+        if bl.t[&b][i].is_zero() || bl.t[&b][j].is_zero() {
+            continue;
+        }
+        let jb = train.value_sym(train.bodies[b].inertia);
+        terms.push(Sym::mul(vec![jb, v.rho(train, b, i), v.rho(train, b, j)]));
+    }
+    for term in &v.inertia_terms {
+        if term.speed.iter().any(|(b, _)| v.block_of[*b] != c) {
+            continue;
+        }
+        let s = |k: usize| {
+            Sym::sum(
+                term.speed
+                    .iter()
+                    .filter(|(b, _)| !bl.t[b][k].is_zero())
+                    .map(|(b, coef)| Sym::mul2(coef.clone(), v.rho(train, *b, k)))
+                    .collect(),
+            )
+        };
+        let (si, sj) = (s(i), s(j));
+        if si.is_zero() || sj.is_zero() {
+            continue;
+        }
+        terms.push(Sym::mul(vec![term.inertia.clone(), si, sj]));
+    }
+    Sym::sum(terms)
+}
+
+/// Whether a block's mass is a single body's own inertia (printed inline).
+fn bare(v: &Variant, c: usize) -> bool {
+    let bl = &v.blocks[c];
+    bl.members.len() == 1
+        && !v
+            .inertia_terms
+            .iter()
+            .any(|t| t.speed.iter().any(|(b, _)| v.block_of[*b] == c))
+}
+
+/// The name of mass entry `(i, j)` of block `c` (`i ≤ j`): `M_rep` for a one-DOF block,
+/// `M_a_b` for the coordinates `a`, `b` of a larger one.
+pub fn mass_name(train: &Train, v: &Variant, c: usize, i: usize, j: usize) -> Sym {
+    let (i, j) = (i.min(j), i.max(j));
+    let bl = &v.blocks[c];
+    if bl.dof() == 1 {
+        if bare(v, c) {
+            return Sym::inlined(format!("__m{c}"), mass_sym(train, v, c, 0, 0));
+        }
+        return Sym::name(
+            format!("__m{c}"),
+            format!("M_{}", train.body_name(bl.coords[0])),
+        );
+    }
+    Sym::name(
+        format!("__m{c}_{i}_{j}"),
+        format!(
+            "M_{}_{}",
+            train.body_name(bl.coords[i]),
+            train.body_name(bl.coords[j])
+        ),
+    )
+}
+
+/// The `let` binding of a symbol named `name`.
+fn bind(name: &str, s: &Sym) -> TokenStream {
+    let id = format_ident!("{}", name);
+    let code = s.code();
+    quote!(let #id: D = #code;)
+}
+
+pub fn prelude(train: &Train, v: &Variant) -> Prelude {
+    let params = train.params.iter().enumerate().map(|(i, p)| {
+        let n = &p.name;
+        quote!(let #n: D = p[#i];)
+    });
+    let values = train
+        .values
+        .iter()
+        .enumerate()
+        .filter(|(_, val)| val.param.is_none())
+        .map(|(i, val)| {
+            let id = format_ident!("__v{}", i);
+            let code = &val.code;
+            let span = val.span;
+            quote::quote_spanned!(span=> let #id: D = #code;)
+        });
+    let inputs = train.inputs.iter().enumerate().map(|(i, _)| {
+        let id = format_ident!("__u{}", i);
+        quote!(let #id: D = u[#i];)
+    });
+    let states = (0..v.states.len()).map(|i| {
+        let id = format_ident!("__x{}", i);
+        quote!(let #id: D = x[#i];)
+    });
+    let mut ratios = TokenStream::new();
+    for bl in &v.blocks {
+        for &b in &bl.members {
+            for k in 0..bl.dof() {
+                let c = &bl.t[&b][k];
+                if let Sym::Name(n) = v.rho(train, b, k) {
+                    ratios.extend(bind(&n.code, &c.sym));
+                }
+            }
+        }
+    }
+    let mut masses = TokenStream::new();
+    for (c, bl) in v.blocks.iter().enumerate() {
+        for i in 0..bl.dof() {
+            for j in i..bl.dof() {
+                let name = if bl.dof() == 1 {
+                    format!("__m{c}")
+                } else {
+                    format!("__m{c}_{i}_{j}")
+                };
+                masses.extend(bind(&name, &mass_sym(train, v, c, i, j)));
+            }
+        }
+    }
+    Prelude {
+        params: quote!(#(#params)*),
+        values: quote!(#(#values)*),
+        inputs: quote!(#(#inputs)*),
+        states: quote!(#(#states)*),
+        ratios,
+        masses,
+    }
+}
+
+pub fn input_sym(train: &Train, i: usize) -> Sym {
+    Sym::name(format!("__u{i}"), train.inputs[i].name.to_string())
+}
+
+/// The deflection of element `e`: its state, or the combination a loop makes it.
+pub fn deflection_sym(v: &Variant, e: usize) -> Option<Sym> {
+    match v.roles.get(e)?.as_ref()? {
+        SpringRole::State(s) => Some(state_sym(*s)),
+        SpringRole::Dependent(terms) => Some(Sym::sum(
+            terms
+                .iter()
+                .map(|(s, c)| Sym::mul2(c.sym.clone(), state_sym(*s)))
+                .collect(),
+        )),
+    }
+}
+
+/// Rate and force of every active element, as `let`s, with their symbols.
+pub struct Forces {
+    pub code: TokenStream,
+    pub rate: Vec<Sym>,
+    pub force: Vec<Sym>,
+}
+
+pub fn forces(train: &Train, v: &Variant) -> Forces {
+    let mut code = TokenStream::new();
+    let mut rate = Vec::new();
+    let mut force = Vec::new();
+    for (i, e) in v.elements.iter().enumerate() {
+        let w = v.in_states(train, &e.w);
+        let r = Sym::sum(
+            w.iter()
+                .map(|(s, k)| Sym::mul2(k.clone(), state_sym(*s)))
+                .collect(),
+        );
+        code.extend(bind(&format!("__rate{i}"), &r));
+        let rname = Sym::inlined(format!("__rate{i}"), r);
+        let d = match &v.roles.get(i) {
+            Some(Some(SpringRole::Dependent(_))) => {
+                let expr = deflection_sym(v, i).unwrap_or_else(Sym::zero);
+                code.extend(bind(&format!("__d{i}"), &expr));
+                Some(Sym::inlined(format!("__d{i}"), expr))
+            }
+            _ => deflection_sym(v, i),
+        };
+        let spring = match (e.stiffness, &d) {
+            (Some(k), Some(d)) => Some(Sym::mul2(train.value_sym(k), d.clone())),
+            _ => None,
+        };
+        let damper = e
+            .damping
+            .map(|c| Sym::mul2(train.value_sym(c), rname.clone()));
+        let fid = format_ident!("__f{}", i);
+        let f = if let Some(law) = &e.law {
+            let var = &law.var;
+            let body = expr::generic(&law.body);
+            let span = expr::span_of(&law.body);
+            let rid = format_ident!("__rate{}", i);
+            code.extend(quote::quote_spanned! {span=>
+                let #fid: D = { let #var: D = #rid; #body };
+            });
+            let rt = rname.text();
+            let rt = if rt.chars().all(|c| c.is_alphanumeric() || c == '_') {
+                rt
+            } else {
+                format!("({rt})")
+            };
+            Sym::Raw(
+                expr::text_substituted(&law.body, &var.to_string(), &rt),
+                TokenStream::new(),
+            )
+        } else {
+            let f = Sym::sum(spring.into_iter().chain(damper).collect());
+            code.extend(bind(&format!("__f{i}"), &f));
+            f
+        };
+        rate.push(rname);
+        force.push(Sym::inlined(format!("__f{i}"), f));
+    }
+    Forces { code, rate, force }
+}
+
+/// The generalized force on every speed state: inputs first, then elements in order, so a
+/// long chain costs time linear in its length.
+fn generalized_forces(train: &Train, v: &Variant, f: &Forces) -> Vec<Vec<(bool, Sym)>> {
+    let mut torque: Vec<Vec<(bool, Sym)>> = vec![Vec::new(); v.states.len()];
+    for t in &train.torques {
+        for (s, k) in v.in_states(train, &[(t.body, Sym::one())]) {
+            torque[s].push((false, Sym::mul2(k, input_sym(train, t.input))));
+        }
+    }
+    for (i, e) in v.elements.iter().enumerate() {
+        for (s, wk) in v.in_states(train, &e.w) {
+            torque[s].push((true, Sym::mul2(wk, f.force[i].clone())));
+        }
+    }
+    torque
+}
+
+/// The derivatives (one symbol per state) and the `let`s that blocks of several degrees of
+/// freedom need (their generalized forces and accelerations).
+pub fn derivatives(train: &Train, v: &Variant, f: &Forces) -> (TokenStream, Vec<Sym>) {
+    let krate = &train.krate;
+    let mut torque = generalized_forces(train, v, f)
+        .into_iter()
+        .map(Some)
+        .collect::<Vec<_>>();
+    let mut code = TokenStream::new();
+    let mut acc: Vec<Option<Sym>> = vec![None; v.states.len()];
+    for (c, bl) in v.blocks.iter().enumerate() {
+        let k = bl.dof();
+        if k == 1 {
+            let s = v.speed_state(c, 0);
+            let terms = torque[s].take().unwrap_or_default();
+            acc[s] = Some(Sym::div(Sym::add(terms), mass_name(train, v, c, 0, 0)));
+            continue;
+        }
+        // M ν̇ = F: the generalized forces, then the solve.
+        let coord = |j: usize| train.body_name(bl.coords[j]);
+        let forces: Vec<Sym> = (0..k)
+            .map(|j| {
+                let s = v.speed_state(c, j);
+                let fj = Sym::add(torque[s].take().unwrap_or_default());
+                let name = format!("__F{c}_{j}");
+                code.extend(bind(&name, &fj));
+                let _ = &fj;
+                Sym::name(name, format!("F_{}", coord(j)))
+            })
+            .collect();
+        let m = |i: usize, j: usize| mass_name(train, v, c, i, j);
+        let solved: Vec<Sym> = match k {
+            2 => {
+                let det = Sym::sub(Sym::mul2(m(0, 0), m(1, 1)), Sym::mul2(m(0, 1), m(0, 1)));
+                vec![
+                    Sym::div(
+                        Sym::sub(
+                            Sym::mul2(m(1, 1), forces[0].clone()),
+                            Sym::mul2(m(0, 1), forces[1].clone()),
+                        ),
+                        det.clone(),
+                    ),
+                    Sym::div(
+                        Sym::sub(
+                            Sym::mul2(m(0, 0), forces[1].clone()),
+                            Sym::mul2(m(0, 1), forces[0].clone()),
+                        ),
+                        det,
+                    ),
+                ]
+            }
+            3 => {
+                let cof =
+                    |a: (usize, usize), b: (usize, usize), x: (usize, usize), y: (usize, usize)| {
+                        Sym::sub(
+                            Sym::mul2(m(a.0, a.1), m(b.0, b.1)),
+                            Sym::mul2(m(x.0, x.1), m(y.0, y.1)),
+                        )
+                    };
+                let c00 = cof((1, 1), (2, 2), (1, 2), (1, 2));
+                let c01 = cof((0, 2), (1, 2), (0, 1), (2, 2));
+                let c02 = cof((0, 1), (1, 2), (0, 2), (1, 1));
+                let c11 = cof((0, 0), (2, 2), (0, 2), (0, 2));
+                let c12 = cof((0, 1), (0, 2), (0, 0), (1, 2));
+                let c22 = cof((0, 0), (1, 1), (0, 1), (0, 1));
+                let names = ["00", "01", "02", "11", "12", "22"];
+                let cofs = [c00, c01, c02, c11, c12, c22];
+                for (n, cf) in names.iter().zip(&cofs) {
+                    code.extend(bind(&format!("__c{c}_{n}"), cf));
+                }
+                let cc = |i: usize, j: usize| {
+                    let (i, j) = (i.min(j), i.max(j));
+                    Sym::name(format!("__c{c}_{i}{j}"), format!("C_{i}{j}"))
+                };
+                let det = Sym::sum(vec![
+                    Sym::mul2(m(0, 0), cc(0, 0)),
+                    Sym::mul2(m(0, 1), cc(0, 1)),
+                    Sym::mul2(m(0, 2), cc(0, 2)),
+                ]);
+                let detn = format!("__det{c}");
+                code.extend(bind(&detn, &det));
+                let det = Sym::name(detn, format!("det(M_{})", coord(0)));
+                (0..3)
+                    .map(|i| {
+                        Sym::div(
+                            Sym::sum(
+                                (0..3)
+                                    .map(|j| Sym::mul2(cc(i, j), forces[j].clone()))
+                                    .collect(),
+                            ),
+                            det.clone(),
+                        )
+                    })
+                    .collect()
+            }
+            _ => {
+                // A larger block: a symmetric positive definite solve in gearbox-core.
+                let entries = (0..k).map(|i| {
+                    let row = (0..k).map(|j| m(i, j).code());
+                    quote!([#(#row),*])
+                });
+                let fs = forces.iter().map(Sym::code);
+                let id = format_ident!("__a{}", c);
+                code.extend(quote! {
+                    let #id: [D; #k] = #krate::__private::solve_spd([#(#entries),*], [#(#fs),*]);
+                });
+                (0..k)
+                    .map(|j| {
+                        let text = format!("(M_{}^-1 F)_{}", coord(0), j + 1);
+                        Sym::Raw(text, quote!(#id[#j]))
+                    })
+                    .collect()
+            }
+        };
+        for (j, a) in solved.into_iter().enumerate() {
+            let s = v.speed_state(c, j);
+            let name = format!("__acc{c}_{j}");
+            if let Sym::Raw(..) = a {
+                acc[s] = Some(a);
+                continue;
+            }
+            code.extend(bind(&name, &a));
+            acc[s] = Some(Sym::inlined(name, a));
+        }
+    }
+    let derivs = v
+        .states
+        .iter()
+        .enumerate()
+        .map(|(s, st)| match *st {
+            State::Speed { .. } => acc[s].clone().unwrap_or_else(Sym::zero),
+            State::Deflection(i) => f.rate[i].clone(),
+        })
+        .collect();
+    (code, derivs)
+}
+
+/// Body `b`'s speed in the states.
+pub fn body_speed(train: &Train, v: &Variant, b: usize) -> Sym {
+    Sym::sum(
+        v.in_states(train, &[(b, Sym::one())])
+            .into_iter()
+            .map(|(s, k)| Sym::mul2(k, state_sym(s)))
+            .collect(),
+    )
+}
+
+/// Stored energy, input power and dissipated power.
+pub fn energy_power(train: &Train, v: &Variant) -> (Sym, Sym, Sym) {
+    let mut kinetic = Vec::new();
+    for bl in &v.blocks {
+        for &b in &bl.members {
+            let speed = body_speed(train, v, b);
+            kinetic.push(Sym::mul(vec![
+                train.value_sym(train.bodies[b].inertia),
+                speed.clone(),
+                speed,
+            ]));
+        }
+    }
+    for t in &v.inertia_terms {
+        let speed = Sym::sum(
+            t.speed
+                .iter()
+                .map(|(b, c)| Sym::mul2(c.clone(), body_speed(train, v, *b)))
+                .collect(),
+        );
+        kinetic.push(Sym::mul(vec![t.inertia.clone(), speed.clone(), speed]));
+    }
+    let mut potential = Vec::new();
+    let mut dissipated = Vec::new();
+    for (i, e) in v.elements.iter().enumerate() {
+        if let (Some(k), Some(d)) = (e.stiffness, deflection_sym(v, i)) {
+            potential.push(Sym::mul(vec![train.value_sym(k), d.clone(), d]));
+        }
+        let rate = Sym::name(format!("__rate{i}"), "");
+        if let Some(c) = e.damping {
+            dissipated.push(Sym::mul(vec![
+                train.value_sym(c),
+                rate.clone(),
+                rate.clone(),
+            ]));
+        }
+        if e.kind == ElemKind::Friction {
+            dissipated.push(Sym::mul2(Sym::name(format!("__f{i}"), ""), rate));
+        }
+    }
+    let energy = Sym::mul2(
+        Sym::Num(0.5),
+        Sym::sum(kinetic.into_iter().chain(potential).collect()),
+    );
+    let input = Sym::sum(
+        train
+            .torques
+            .iter()
+            .map(|t| Sym::mul2(input_sym(train, t.input), body_speed(train, v, t.body)))
+            .collect(),
+    );
+    (energy, input, Sym::sum(dissipated))
+}
+
+/// The speed states in state order, with (block, coordinate).
+pub fn speed_states(v: &Variant) -> Vec<(usize, usize, usize)> {
+    let mut out: Vec<(usize, usize, usize)> = v
+        .states
+        .iter()
+        .enumerate()
+        .filter_map(|(s, st)| match *st {
+            State::Speed { block, coord } => Some((s, block, coord)),
+            State::Deflection(_) => None,
+        })
+        .collect();
+    out.sort();
+    out
+}
+
+/// A block's member list for messages.
+pub fn members_text(train: &Train, bl: &Block) -> String {
+    bl.members
+        .iter()
+        .map(|&b| train.body_name(b))
+        .collect::<Vec<_>>()
+        .join(", ")
+}

@@ -1,0 +1,193 @@
+//! One variant: its type and its `Model` impl.
+
+use proc_macro2::TokenStream;
+use quote::{format_ident, quote};
+
+use super::code::{self, Prelude, mass_name, speed_states};
+use super::text::{definitions, state_meaning, state_name, state_unit};
+use super::{treatment_doc, variant_ident};
+use crate::derive::{SpringRole, Variant};
+use crate::model::Train;
+use crate::sym::Sym;
+
+/// The `Structure` of a variant for modal analysis: the speed states, the mass matrix over
+/// them (block by block), and every linear spring's direction over them.
+fn structure(train: &Train, v: &Variant) -> TokenStream {
+    let krate = &train.krate;
+    let speeds = speed_states(v);
+    let ns = speeds.len();
+    // Column of each speed state.
+    let column = |s: usize| speeds.iter().position(|(x, _, _)| *x == s).unwrap_or(0);
+    let speed_idx = speeds.iter().map(|(s, _, _)| *s);
+    let diag = speeds.iter().map(|&(_, c, k)| {
+        let id = format_ident!("{}", code_name(&mass_name(train, v, c, k, k)));
+        quote!(#id)
+    });
+    let mut off = Vec::new();
+    for (c, bl) in v.blocks.iter().enumerate() {
+        for i in 0..bl.dof() {
+            for j in i + 1..bl.dof() {
+                let (ci, cj) = (column(v.speed_state(c, i)), column(v.speed_state(c, j)));
+                let id = format_ident!("{}", code_name(&mass_name(train, v, c, i, j)));
+                off.push(quote!((#ci, #cj, #id)));
+            }
+        }
+    }
+    let springs = v.elements.iter().enumerate().filter_map(|(i, e)| {
+        let k = train.value_sym(e.stiffness?).code();
+        let state = match v.roles.get(i)? {
+            Some(SpringRole::State(s)) => quote!(::core::option::Option::Some(#s)),
+            Some(SpringRole::Dependent(_)) => quote!(::core::option::Option::None),
+            None => return None,
+        };
+        // Sparse: a spring touches few speed states, so a long chain's rows stay O(1) code.
+        let entries = v.in_states(train, &e.w).into_iter().map(|(s, sym)| {
+            let j = column(s);
+            let code = sym.code();
+            quote!(__w[#j] = #code;)
+        });
+        Some(
+            quote!(#krate::__private::Spring { state: #state, stiffness: #k, w: {
+            let mut __w = #krate::__private::Vec::from([0.0f64; #ns]);
+            #(#entries)*
+            __w
+        } }),
+        )
+    });
+    quote! {
+        #krate::__private::Structure::new(
+            #krate::__private::Vec::from([#(#speed_idx),*]),
+            #krate::__private::Vec::from([#(#diag),*]),
+            &[#(#off),*],
+            #krate::__private::Vec::from([#(#springs),*]),
+        )
+    }
+}
+
+/// The identifier a named symbol binds in the generated code.
+fn code_name(s: &Sym) -> String {
+    match s {
+        Sym::Name(n) => n.code.clone(),
+        _ => String::new(),
+    }
+}
+
+pub fn variant(train: &Train, v: &Variant) -> TokenStream {
+    let krate = &train.krate;
+    let ty = variant_ident(&v.name);
+    let n = v.states.len();
+    let Prelude {
+        params,
+        values,
+        inputs,
+        states,
+        ratios,
+        masses,
+    } = code::prelude(train, v);
+    let f = code::forces(train, v);
+    let fcode = &f.code;
+    let (acode, derivs) = code::derivatives(train, v, &f);
+    let dcode = derivs.iter().map(Sym::code);
+    let (energy, p_in, p_diss) = code::energy_power(train, v);
+    let (ecode, icode, dscode) = (energy.code(), p_in.code(), p_diss.code());
+    let outputs = v.outputs.iter().enumerate().map(|(i, o)| {
+        let c = o.code();
+        quote!(#i => #c,)
+    });
+    let train_name = train.name.to_string();
+    let vname = &v.name;
+    let state_names: Vec<String> = v.states.iter().map(|s| state_name(train, v, *s)).collect();
+    let state_units: Vec<&str> = v.states.iter().map(|s| state_unit(v, *s)).collect();
+    let inputs_n: Vec<String> = train.inputs.iter().map(|i| i.name.to_string()).collect();
+    let outputs_n: Vec<String> = train.outputs.iter().map(|o| o.name.to_string()).collect();
+    let outputs_u: Vec<&String> = train.outputs.iter().map(|o| &o.unit).collect();
+
+    // Readable equations.
+    let sym_pairs = v.states.iter().enumerate().map(|(i, s)| {
+        let sym = format!("q{}", i + 1);
+        let meaning = state_meaning(train, v, *s);
+        quote!((#sym, #meaning))
+    });
+    let defs = definitions(train, v);
+    let deriv_text: Vec<String> = derivs
+        .iter()
+        .enumerate()
+        .map(|(i, d)| format!("q{}' = {}", i + 1, d.text()))
+        .collect();
+    let out_text: Vec<String> = v
+        .outputs
+        .iter()
+        .zip(&train.outputs)
+        .map(|(o, d)| format!("{} = {}", d.name, o.text()))
+        .collect();
+    let structure = structure(train, v);
+    let doc = if v.doc.is_empty() {
+        format!(
+            "Variant `{}` of `{}`: {}.",
+            v.name,
+            train.name,
+            treatment_doc(&v.name)
+        )
+    } else {
+        v.doc.clone()
+    };
+    let zeros = (0..n).map(|_| quote!(0.0));
+
+    quote! {
+        #[doc = #doc]
+        #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+        pub struct #ty;
+
+        #[allow(unused_variables, unused_parens, non_snake_case, clippy::all)]
+        impl #krate::__private::Model<#n> for #ty {
+            type Params = Params;
+            const TRAIN: &'static str = #train_name;
+            const VARIANT: &'static str = #vname;
+            const STATES: [&'static str; #n] = [#(#state_names),*];
+            const STATE_UNITS: [&'static str; #n] = [#(#state_units),*];
+            const INPUTS: &'static [&'static str] = &[#(#inputs_n),*];
+            const OUTPUTS: &'static [&'static str] = &[#(#outputs_n),*];
+            const OUTPUT_UNITS: &'static [&'static str] = &[#(#outputs_u),*];
+
+            #[inline]
+            fn rhs<D: #krate::__private::DualNum<Primitive = f64> + ::core::marker::Copy>(&self, p: &[D], x: &[D; #n], u: &[D]) -> [D; #n] {
+                #params #values #inputs #states #ratios #masses #fcode #acode
+                [#(#dcode),*]
+            }
+
+            fn output<D: #krate::__private::DualNum<Primitive = f64> + ::core::marker::Copy>(&self, index: usize, p: &[D], x: &[D; #n]) -> D {
+                #params #values #states #ratios
+                match index {
+                    #(#outputs)*
+                    _ => <D as ::core::convert::From<f64>>::from(f64::NAN),
+                }
+            }
+
+            fn energy<D: #krate::__private::DualNum<Primitive = f64> + ::core::marker::Copy>(&self, p: &[D], x: &[D; #n]) -> D {
+                #params #values #states #ratios
+                #ecode
+            }
+
+            fn power<D: #krate::__private::DualNum<Primitive = f64> + ::core::marker::Copy>(&self, p: &[D], x: &[D; #n], u: &[D]) -> #krate::__private::Power<D> {
+                #params #values #inputs #states #ratios #masses #fcode
+                #krate::__private::Power { input: #icode, dissipated: #dscode }
+            }
+
+            fn equations(&self) -> #krate::__private::Equations {
+                #krate::__private::Equations {
+                    states: &[#(#sym_pairs),*],
+                    definitions: &[#(#defs),*],
+                    derivatives: &[#(#deriv_text),*],
+                    outputs: &[#(#out_text),*],
+                }
+            }
+
+            fn structure(&self, p: &[f64]) -> #krate::__private::Structure {
+                type D = f64;
+                let x: [f64; #n] = [#(#zeros),*];
+                #params #values #states #ratios #masses
+                #structure
+            }
+        }
+    }
+}

@@ -1,0 +1,282 @@
+//! The resolved train: every name looked up once, every value an index into
+//! [`Train::values`], every treatment an enum with what it contributes to a variant. Built by
+//! `resolve.rs`, read by `derive.rs` (per variant) and `expand.rs`.
+
+use proc_macro2::{Span, TokenStream};
+use syn::{Expr, Ident};
+
+use crate::sym::Sym;
+
+/// What validation requires of a value.
+#[derive(Clone, Copy, PartialEq, Eq, Debug, PartialOrd, Ord)]
+pub enum Need {
+    Free = 0,
+    NonNegative = 1,
+    Positive = 2,
+}
+
+pub struct Param {
+    pub name: Ident,
+    pub default: f64,
+    pub doc: String,
+    pub unit: String,
+    pub need: Need,
+    pub role: String,
+}
+
+pub struct Input {
+    pub name: Ident,
+}
+
+/// An element value (inertia, radius, stiffness, damping): a parameter or an expression.
+pub struct Value {
+    /// The generic code (a parameter's name, or the rewritten expression).
+    pub code: TokenStream,
+    pub text: String,
+    /// The single parameter it is, if so.
+    pub param: Option<usize>,
+    pub need: Need,
+    pub role: String,
+    /// Values at the check samples (None where not evaluable).
+    pub samples: Option<Vec<f64>>,
+    pub span: Span,
+    /// A name the equations use for a derived value (`rp_stage` for a planet radius), with a
+    /// definition line `rp_stage = (r_r - r_s)/2`.
+    pub label: Option<String>,
+}
+
+/// A body: a declared inertia, or one the macro generates (the planets of a planetary set).
+pub struct Body {
+    pub name: Ident,
+    pub inertia: usize,
+    pub generated: bool,
+}
+
+/// A kinetic-energy term beyond the bodies' own spin, `½·J·(Σ cᵢ Ωᵢ)²`: the orbital mass of
+/// planets on their carrier, the spider gears of a differential.
+#[derive(Clone)]
+pub struct InertiaTerm {
+    pub inertia: Sym,
+    pub speed: Vec<(usize, Sym)>,
+}
+
+#[derive(Clone, Copy, PartialEq, Eq, Debug)]
+pub enum ElemKind {
+    Shaft,
+    Damper,
+    Friction,
+    CompliantMesh,
+    SlipMesh,
+}
+
+impl ElemKind {
+    /// Unit of the deflection `w·θ`: meshes act along the line of action (m), the rest in rad.
+    pub fn deflection_unit(self) -> &'static str {
+        match self {
+            ElemKind::CompliantMesh | ElemKind::SlipMesh => "m",
+            _ => "rad",
+        }
+    }
+}
+
+#[derive(Clone)]
+pub struct Law {
+    pub var: Ident,
+    pub body: Expr,
+}
+
+/// A force element as DESIGN §3 defines it: a direction over body angles and a law.
+#[derive(Clone)]
+pub struct Element {
+    pub name: String,
+    pub kind: ElemKind,
+    /// Nonzero entries of the direction `w` over bodies (ground omitted).
+    pub w: Vec<(usize, Sym)>,
+    pub stiffness: Option<usize>,
+    pub damping: Option<usize>,
+    pub law: Option<Law>,
+    /// The declaring token, for errors.
+    pub span: Span,
+}
+
+impl Element {
+    pub fn is_spring(&self) -> bool {
+        self.stiffness.is_some()
+    }
+}
+
+/// What an element with treatments (a mesh, a planetary set, a differential) puts into a
+/// variant that uses one of its treatments.
+#[derive(Clone, Default)]
+pub struct Contribution {
+    /// Linear constraints on body speeds, `Σ gᵢ Ωᵢ = 0` (ground omitted).
+    pub rows: Vec<Vec<(usize, Sym)>>,
+    /// Force elements (contact springs and dampers).
+    pub elements: Vec<Element>,
+    pub inertia_terms: Vec<InertiaTerm>,
+}
+
+/// One treatment of an element.
+pub struct Treatment {
+    /// Its name, which is the variant's.
+    pub name: String,
+    /// Written by the user (a mesh without a list is implicitly `rigid`, which names no
+    /// variant).
+    pub explicit: bool,
+    pub contribution: Contribution,
+}
+
+#[derive(Clone, Copy, PartialEq, Eq, Debug)]
+pub enum TreatedKind {
+    Mesh,
+    Planetary,
+    Differential,
+}
+
+impl TreatedKind {
+    pub fn what(self) -> &'static str {
+        match self {
+            TreatedKind::Mesh => "mesh",
+            TreatedKind::Planetary => "planetary set",
+            TreatedKind::Differential => "differential",
+        }
+    }
+}
+
+/// A mesh, planetary set or differential: its treatments, the first being its default.
+pub struct Treated {
+    pub name: Ident,
+    pub kind: TreatedKind,
+    pub span: Span,
+    pub treatments: Vec<Treatment>,
+}
+
+impl Treated {
+    /// The treatment this element uses in variant `v`: its own of that name, else its first.
+    pub fn in_variant(&self, v: &str) -> &Treatment {
+        self.treatments
+            .iter()
+            .find(|t| t.name == v)
+            .unwrap_or(&self.treatments[0])
+    }
+}
+
+pub struct Torque {
+    pub input: usize,
+    pub body: usize,
+}
+
+/// A term of an output: coefficient × angle/speed/deflection.
+pub enum Target {
+    Angle(usize),
+    Speed(usize),
+    Deflection(String, Span),
+}
+
+pub struct Output {
+    pub name: Ident,
+    pub terms: Vec<(Sym, Target)>,
+    pub span: Span,
+    pub unit: String,
+}
+
+pub enum StateRef {
+    Speed(Ident),
+    Deflection(Ident),
+}
+
+/// A `variant NAME { states [...] }` block.
+pub struct VariantDecl {
+    pub name: Ident,
+    pub doc: String,
+    pub states: Option<(Span, Vec<StateRef>)>,
+}
+
+/// The direction of a named element over the bodies, whatever its treatment in a variant
+/// (an output may name a mesh that is rigid in one variant and a spring in another).
+pub struct Direction {
+    pub name: String,
+    pub w: Vec<(usize, Sym)>,
+    pub unit: &'static str,
+}
+
+pub struct Train {
+    pub krate: TokenStream,
+    pub vis: syn::Visibility,
+    pub name: Ident,
+    pub doc: String,
+    pub params: Vec<Param>,
+    pub inputs: Vec<Input>,
+    pub values: Vec<Value>,
+    pub bodies: Vec<Body>,
+    /// Shafts, dampers and friction laws, in declaration order: in every variant.
+    pub elements: Vec<Element>,
+    /// Meshes, planetary sets and differentials, in declaration order.
+    pub treated: Vec<Treated>,
+    pub torques: Vec<Torque>,
+    pub outputs: Vec<Output>,
+    pub decls: Vec<VariantDecl>,
+    pub directions: Vec<Direction>,
+}
+
+/// Number of parameter samples used for numeric checks (defaults + perturbed sets).
+pub const SAMPLES: usize = 4;
+
+impl Train {
+    /// The variants' names: every treatment written out, in order of first appearance;
+    /// without any, the implicit ones (`rigid` for a mesh without a list); `default` for a
+    /// train without meshes or gear sets.
+    pub fn variant_names(&self) -> Vec<String> {
+        let any_explicit = self
+            .treated
+            .iter()
+            .any(|t| t.treatments.iter().any(|tr| tr.explicit));
+        let mut names: Vec<String> = Vec::new();
+        for t in &self.treated {
+            for tr in t
+                .treatments
+                .iter()
+                .filter(|tr| tr.explicit || !any_explicit)
+            {
+                if !names.contains(&tr.name) {
+                    names.push(tr.name.clone());
+                }
+            }
+        }
+        if names.is_empty() {
+            names.push("default".into());
+        }
+        names
+    }
+
+    /// The symbol of a value: its parameter, its label, or the `let` bound to the expression.
+    pub fn value_sym(&self, v: usize) -> Sym {
+        let val = &self.values[v];
+        match (val.param, &val.label) {
+            (Some(p), _) => {
+                let id = &self.params[p].name;
+                let n = id.to_string();
+                Sym::valued(n.clone(), n, v).with_span(id.span())
+            }
+            (None, Some(l)) => Sym::valued(format!("__v{v}"), l.clone(), v),
+            (None, None) => Sym::valued(format!("__v{v}"), val.text.clone(), v),
+        }
+    }
+
+    /// The evaluation environment of sample `s`: every value's number (NaN if unknown).
+    pub fn sample_env(&self, s: usize) -> Vec<f64> {
+        self.values
+            .iter()
+            .map(|v| v.samples.as_ref().map_or(f64::NAN, |x| x[s]))
+            .collect()
+    }
+
+    /// Every sample environment.
+    pub fn sample_envs(&self) -> Vec<Vec<f64>> {
+        (0..SAMPLES).map(|s| self.sample_env(s)).collect()
+    }
+
+    pub fn body_name(&self, b: usize) -> String {
+        self.bodies[b].name.to_string()
+    }
+}

@@ -1,0 +1,465 @@
+//! Force elements (shafts, dampers, friction laws) and elements with treatments (meshes,
+//! planetary sets, differentials), resolved into what each contributes to a variant.
+
+use std::collections::HashSet;
+
+use syn::Ident;
+
+use super::{Names, end, field_value, fields, value};
+use crate::ast::{self, Item, LinkKind, SetKind};
+use crate::ctxt::Ctxt;
+use crate::expr;
+use crate::model::{
+    Contribution, Direction, ElemKind, Element, Law, Need, Train, Treated, TreatedKind, Treatment,
+};
+use crate::sym::Sym;
+
+/// Element names in use (shafts, dampers, meshes, sets and what they generate).
+pub(super) struct Claims(HashSet<String>);
+
+impl Claims {
+    pub(super) fn claim(&mut self, cx: &Ctxt, id: &Ident) -> bool {
+        let s = id.to_string();
+        if !self.0.insert(s.clone()) {
+            cx.error_spanned_by(id, format!("element `{s}` is declared twice"));
+            return false;
+        }
+        true
+    }
+}
+
+pub(super) fn resolve(train: &mut Train, names: &mut Names, cx: &Ctxt) {
+    let mut claims = Claims(HashSet::new());
+    let (mut n_damper, mut n_friction) = (0, 0);
+    let items = names.train.items.iter();
+    for item in items {
+        match item {
+            Item::Link(l) => link(train, names, cx, &mut claims, l, &mut n_damper),
+            Item::Friction(f) => friction(train, names, cx, &mut claims, f, &mut n_friction),
+            Item::Mesh(m) => mesh(train, names, cx, &mut claims, m),
+            Item::Set(s) if s.kind == SetKind::Planetary => {
+                super::sets::planetary(train, names, cx, &mut claims, s)
+            }
+            Item::Set(s) => super::sets::differential(train, names, cx, &mut claims, s),
+            _ => {}
+        }
+    }
+}
+
+fn link(
+    train: &mut Train,
+    names: &Names,
+    cx: &Ctxt,
+    claims: &mut Claims,
+    l: &ast::Link,
+    n_damper: &mut usize,
+) {
+    let what = if l.kind == LinkKind::Shaft {
+        "a shaft"
+    } else {
+        "a damper"
+    };
+    let name = match (&l.name, l.kind) {
+        (Some(n), _) => {
+            if !claims.claim(cx, n) {
+                return;
+            }
+            n.to_string()
+        }
+        (None, LinkKind::Shaft) => {
+            cx.error_at(l.kw, "a shaft needs a name, its deflection is a state: `shaft NAME: a -> b { stiffness: k }`");
+            return;
+        }
+        (None, LinkKind::Damper) => {
+            *n_damper += 1;
+            format!("damper{n_damper}")
+        }
+    };
+    let a = end(names, cx, &l.a, true, what);
+    let b = end(names, cx, &l.b, true, what);
+    let f = match l.kind {
+        LinkKind::Shaft => fields(cx, &l.fields.fields, &["stiffness", "damping"], what),
+        LinkKind::Damper => fields(cx, &l.fields.fields, &["damping"], what),
+    };
+    let stiffness = match (l.kind, f.get("stiffness")) {
+        (LinkKind::Shaft, Some(e)) => Some(field_value(
+            train,
+            names,
+            cx,
+            e,
+            Need::Positive,
+            format!("stiffness of shaft `{name}`"),
+        )),
+        (LinkKind::Shaft, None) => {
+            cx.error_at(l.fields.brace, format!("shaft `{name}` has no stiffness: write `{{ stiffness: k }}` (a shaft without a spring is a `damper`)"));
+            None
+        }
+        _ => None,
+    };
+    let kind_word = if l.kind == LinkKind::Shaft {
+        "shaft"
+    } else {
+        "damper"
+    };
+    let damping = match f.get("damping") {
+        Some(e) => Some(field_value(
+            train,
+            names,
+            cx,
+            e,
+            Need::NonNegative,
+            format!("damping of {kind_word} `{name}`"),
+        )),
+        None if l.kind == LinkKind::Damper => {
+            cx.error_at(
+                l.fields.brace,
+                format!("damper `{name}` has no damping: write `{{ damping: c }}`"),
+            );
+            None
+        }
+        None => None,
+    };
+    let (Some(a), Some(b)) = (a, b) else { return };
+    if a == b {
+        let msg = if a.is_none() {
+            format!("{what} from `ground` to `ground` does nothing")
+        } else {
+            format!("{what} from `{}` to itself", l.a)
+        };
+        cx.error_spanned_by(&l.b, msg);
+        return;
+    }
+    if l.kind == LinkKind::Shaft && stiffness.is_none() {
+        return;
+    }
+    let mut w = Vec::new();
+    if let Some(a) = a {
+        w.push((a, Sym::one()));
+    }
+    if let Some(b) = b {
+        w.push((b, Sym::Num(-1.0)));
+    }
+    let kind = if l.kind == LinkKind::Shaft {
+        ElemKind::Shaft
+    } else {
+        ElemKind::Damper
+    };
+    train.directions.push(Direction {
+        name: name.clone(),
+        w: w.clone(),
+        unit: "rad",
+    });
+    train.elements.push(Element {
+        name,
+        kind,
+        w,
+        stiffness,
+        damping,
+        law: None,
+        span: l.kw,
+    });
+}
+
+fn friction(
+    train: &mut Train,
+    names: &Names,
+    cx: &Ctxt,
+    claims: &mut Claims,
+    fr: &ast::Friction,
+    n_friction: &mut usize,
+) {
+    let name = match &fr.name {
+        Some(n) => {
+            if !claims.claim(cx, n) {
+                return;
+            }
+            n.to_string()
+        }
+        None => {
+            *n_friction += 1;
+            format!("friction{n_friction}")
+        }
+    };
+    let a = end(names, cx, &fr.a, false, "friction");
+    let b = match &fr.b {
+        Some(b) => end(names, cx, b, true, "friction"),
+        None => Some(None),
+    };
+    let var = match fr.law.inputs.iter().collect::<Vec<_>>().as_slice() {
+        [syn::Pat::Ident(p)] if p.by_ref.is_none() && p.subpat.is_none() => Some(p.ident.clone()),
+        _ => {
+            cx.error_spanned_by(
+                &fr.law.inputs,
+                "a friction law takes one argument, the sliding speed: `|w| c * w`",
+            );
+            None
+        }
+    };
+    if let Some(v) = &var {
+        let mut known: HashSet<String> = names.params.keys().cloned().collect();
+        known.insert(v.to_string());
+        expr::check_idents(
+            cx,
+            &fr.law.body,
+            &known,
+            &format!("friction law `{name}`"),
+            &format!(
+                "the law may use its argument `{v}` and the {}",
+                names.param_hint()
+            ),
+        );
+    }
+    let (Some(Some(a)), Some(b), Some(var)) = (a, b, var) else {
+        return;
+    };
+    if b == Some(a) {
+        cx.error_spanned_by(
+            fr.b.as_ref().unwrap_or(&fr.a),
+            format!("friction from `{}` to itself", fr.a),
+        );
+        return;
+    }
+    let mut w = vec![(a, Sym::one())];
+    if let Some(b) = b {
+        w.push((b, Sym::Num(-1.0)));
+    }
+    train.elements.push(Element {
+        name,
+        kind: ElemKind::Friction,
+        w,
+        stiffness: None,
+        damping: None,
+        law: Some(Law {
+            var,
+            body: (*fr.law.body).clone(),
+        }),
+        span: fr.kw,
+    });
+}
+
+/// Add `coef` to body `b`'s entry of a direction (ground, `None`, is left out).
+pub(super) fn add_term(w: &mut Vec<(usize, Sym)>, b: Option<usize>, coef: Sym) {
+    let Some(b) = b else { return };
+    match w.iter_mut().find(|(k, _)| *k == b) {
+        Some((_, c)) => *c = Sym::sum(vec![c.clone(), coef]),
+        None => w.push((b, coef)),
+    }
+}
+
+/// The common treatments of a gear contact: `rigid`, `compliant { stiffness, damping }`,
+/// `slip { damping }`. Returns the name with the stiffness and damping values.
+#[allow(clippy::type_complexity)]
+fn contact_treatments(
+    train: &mut Train,
+    names: &Names,
+    cx: &Ctxt,
+    list: &[ast::Treatment],
+    name: &str,
+) -> Vec<(String, Option<usize>, Option<usize>)> {
+    let mut out: Vec<(String, Option<usize>, Option<usize>)> = Vec::new();
+    for t in list {
+        let k = t.kind.to_string();
+        if out.iter().any(|(n, _, _)| *n == k) {
+            cx.error_spanned_by(&t.kind, format!("treatment `{k}` is given twice"));
+            continue;
+        }
+        let (stiff, damp) = match k.as_str() {
+            "rigid" => {
+                if let Some(f) = &t.fields {
+                    cx.error_at(f.brace, "a rigid mesh takes no properties");
+                }
+                (None, None)
+            }
+            "compliant" | "slip" => {
+                let allowed: &[&str] = if k == "compliant" {
+                    &["stiffness", "damping"]
+                } else {
+                    &["damping"]
+                };
+                let what = format!("a {k} mesh");
+                let Some(fl) = &t.fields else {
+                    cx.error_spanned_by(
+                        &t.kind,
+                        if k == "compliant" {
+                            "a compliant mesh needs `{ stiffness: k, damping: c }`"
+                        } else {
+                            "a slipping mesh needs `{ damping: c }`"
+                        },
+                    );
+                    continue;
+                };
+                let f = fields(cx, &fl.fields, allowed, &what);
+                let stiff = if k == "compliant" {
+                    match f.get("stiffness") {
+                        Some(e) => Some(field_value(
+                            train,
+                            names,
+                            cx,
+                            e,
+                            Need::Positive,
+                            format!("contact stiffness of mesh `{name}`"),
+                        )),
+                        None => {
+                            cx.error_at(
+                                fl.brace,
+                                format!("compliant mesh `{name}` has no `stiffness`"),
+                            );
+                            continue;
+                        }
+                    }
+                } else {
+                    None
+                };
+                let damp = match f.get("damping") {
+                    Some(e) => Some(field_value(
+                        train,
+                        names,
+                        cx,
+                        e,
+                        Need::NonNegative,
+                        format!("contact damping of mesh `{name}`"),
+                    )),
+                    None if k == "slip" => {
+                        cx.error_at(fl.brace, format!("slipping mesh `{name}` has no `damping`"));
+                        continue;
+                    }
+                    None => None,
+                };
+                (stiff, damp)
+            }
+            _ => {
+                cx.error_spanned_by(&t.kind, format!("unknown mesh treatment `{k}` (expected `rigid`, `compliant {{ stiffness, damping }}` or `slip {{ damping }}`)"));
+                continue;
+            }
+        };
+        out.push((k, stiff, damp));
+    }
+    out
+}
+
+const MESH_GROUND: &str = "a gear mesh (a gear meshed with the fixed frame could not turn)";
+
+fn mesh(train: &mut Train, names: &Names, cx: &Ctxt, claims: &mut Claims, m: &ast::Mesh) {
+    if !claims.claim(cx, &m.name) {
+        return;
+    }
+    let name = m.name.to_string();
+    let a = end(names, cx, &m.a, false, MESH_GROUND);
+    let b = end(names, cx, &m.b, false, MESH_GROUND);
+    let carrier = m
+        .carrier
+        .as_ref()
+        .map(|c| end(names, cx, c, true, "the housing of a mesh"));
+    let ra = value(
+        train,
+        names,
+        cx,
+        &m.ra,
+        Need::Positive,
+        format!("radius of `{}` in mesh `{name}`", m.a),
+    );
+    let rb = value(
+        train,
+        names,
+        cx,
+        &m.rb,
+        Need::Positive,
+        format!("radius of `{}` in mesh `{name}`", m.b),
+    );
+    for (r, e) in [(ra, &m.ra), (rb, &m.rb)] {
+        if train.values[r].samples.is_none() {
+            cx.error_spanned_by(e, "a radius must be an arithmetic expression of parameters and numbers (+ - * /, powi, sqrt): the macro evaluates it to check the train");
+        }
+    }
+    let sigma = match &m.sign {
+        Some(s) if s == "external" => -1.0,
+        _ => 1.0,
+    };
+    let mut treatments = contact_treatments(train, names, cx, &m.treatments, &name);
+    let explicit = !m.treatments.is_empty();
+    if !explicit {
+        treatments.push(("rigid".into(), None, None));
+    }
+    let (Some(Some(a)), Some(Some(b))) = (a, b) else {
+        return;
+    };
+    let carrier = match carrier {
+        None => None,
+        Some(Some(c)) => c,
+        Some(None) => return,
+    };
+    if a == b {
+        cx.error_spanned_by(&m.b, format!("mesh `{name}` meshes `{}` with itself", m.a));
+        return;
+    }
+    if let (Some(c), Some(id)) = (carrier, &m.carrier)
+        && (c == a || c == b)
+    {
+        cx.error_spanned_by(
+            id,
+            format!("the housing `{id}` of mesh `{name}` is one of its gears"),
+        );
+        return;
+    }
+    if treatments.is_empty() {
+        return;
+    }
+    // w = ra·(e_a − e_c) − σ·rb·(e_b − e_c): the mesh deflection along the line of action,
+    // with the gear angles measured relative to the housing `c` (ground when absent).
+    let (ras, rbs) = (train.value_sym(ra), train.value_sym(rb));
+    let mut w = vec![
+        (a, ras.clone()),
+        (b, Sym::mul(vec![Sym::Num(-sigma), rbs.clone()])),
+    ];
+    if carrier.is_some() {
+        add_term(
+            &mut w,
+            carrier,
+            Sym::sub(Sym::mul(vec![Sym::Num(sigma), rbs]), ras),
+        );
+    }
+    train.directions.push(Direction {
+        name: name.clone(),
+        w: w.clone(),
+        unit: "m",
+    });
+    let treatments = treatments
+        .into_iter()
+        .map(|(tname, stiffness, damping)| {
+            let contribution = if tname == "rigid" {
+                Contribution {
+                    rows: vec![w.clone()],
+                    ..Default::default()
+                }
+            } else {
+                Contribution {
+                    elements: vec![Element {
+                        name: name.clone(),
+                        kind: if tname == "compliant" {
+                            ElemKind::CompliantMesh
+                        } else {
+                            ElemKind::SlipMesh
+                        },
+                        w: w.clone(),
+                        stiffness,
+                        damping,
+                        law: None,
+                        span: m.kw,
+                    }],
+                    ..Default::default()
+                }
+            };
+            Treatment {
+                name: tname,
+                explicit,
+                contribution,
+            }
+        })
+        .collect();
+    train.treated.push(Treated {
+        name: m.name.clone(),
+        kind: TreatedKind::Mesh,
+        span: m.kw,
+        treatments,
+    });
+}

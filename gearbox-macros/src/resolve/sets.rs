@@ -1,0 +1,606 @@
+//! Gear sets: a planetary set (sun, ring, carrier and N identical planets) and a bevel
+//! differential (case and two side gears), each with its treatments.
+//!
+//! All members' angles are in one fixed frame. A planetary set generates its planets as
+//! bodies `NAME_p1 … NAME_pN` (each with `planet_inertia` about its own axis, its angle the
+//! absolute one), and in the compliant treatment the contacts `NAME_sp1 …` (sun–planet) and
+//! `NAME_rp1 …` (ring–planet). Rolling at a pitch point: sun–planet
+//! `r_s Ω_s + r_p Ω_p − r_c Ω_c = 0`, ring–planet `r_r Ω_r − r_p Ω_p − r_c Ω_c = 0`, with
+//! `r_p = (r_r − r_s)/2` and the carrier arm `r_c = r_s + r_p`; their sum, the same for every
+//! planet, is `(r_s + r_r) Ω_c = r_s Ω_s + r_r Ω_r`.
+
+use syn::{Expr, Ident, parse_quote_spanned};
+
+use super::elements::{Claims, add_term};
+use super::{Names, add_body, derived_value, end, field_value, fields, value};
+use crate::ast;
+use crate::ctxt::Ctxt;
+use crate::model::{
+    Contribution, Direction, ElemKind, Element, InertiaTerm, Need, Train, Treated, TreatedKind,
+    Treatment,
+};
+use crate::sym::Sym;
+
+/// A gear-set member written `BODY(RADIUS)`: the body (or `ground`) and the radius expression.
+pub(super) fn member_with_radius<'e>(
+    names: &Names,
+    cx: &Ctxt,
+    f: &'e ast::Field,
+) -> Option<(Option<usize>, &'e Expr, Ident)> {
+    let Expr::Call(c) = &f.value else {
+        cx.error_spanned_by(
+            &f.value,
+            format!(
+                "write `{}: BODY(RADIUS)`, the member and its pitch radius",
+                f.key
+            ),
+        );
+        return None;
+    };
+    let args: Vec<&'e Expr> = c.args.iter().collect();
+    let (Expr::Path(p), [r]) = (&*c.func, args.as_slice()) else {
+        cx.error_spanned_by(
+            &f.value,
+            format!(
+                "write `{}: BODY(RADIUS)`, the member and its pitch radius",
+                f.key
+            ),
+        );
+        return None;
+    };
+    let id = p.path.get_ident()?.clone();
+    let b = end(names, cx, &id, true, "a gear set member")?;
+    Some((b, *r, id))
+}
+
+/// A gear-set member written `BODY` (or `ground`).
+fn member(names: &Names, cx: &Ctxt, f: &ast::Field) -> Option<(Option<usize>, Ident)> {
+    let Expr::Path(p) = &f.value else {
+        cx.error_spanned_by(
+            &f.value,
+            format!("write `{}: BODY` (a declared body or `ground`)", f.key),
+        );
+        return None;
+    };
+    let Some(id) = p.path.get_ident() else {
+        cx.error_spanned_by(
+            &f.value,
+            format!("write `{}: BODY` (a declared body or `ground`)", f.key),
+        );
+        return None;
+    };
+    Some((end(names, cx, id, true, "a gear set member")?, id.clone()))
+}
+
+/// Report a body used for two members of one set.
+fn distinct_members(cx: &Ctxt, set: &Ident, members: &[(Option<usize>, &Ident)]) -> bool {
+    let mut ok = true;
+    for (i, (b, id)) in members.iter().enumerate() {
+        if b.is_some() && members[..i].iter().any(|(c, _)| c == b) {
+            cx.error_spanned_by(
+                id,
+                format!("`{id}` is used twice in `{set}`: each member of a gear set is its own body (only `ground` may appear more than once)"),
+            );
+            ok = false;
+        }
+    }
+    ok
+}
+
+/// The most planets a planetary set may have.
+const MAX_PLANETS: usize = 32;
+
+/// An integer literal field (`planets: 3`).
+fn count(cx: &Ctxt, f: &ast::Field, max: usize) -> Option<usize> {
+    let n = match &f.value {
+        Expr::Lit(syn::ExprLit {
+            lit: syn::Lit::Int(i),
+            ..
+        }) => i.base10_parse::<usize>().ok(),
+        _ => None,
+    };
+    match n {
+        Some(n) if (1..=max).contains(&n) => Some(n),
+        _ => {
+            cx.error_spanned_by(
+                &f.value,
+                format!("the number of planets must be an integer literal from 1 to {max}: the macro generates one body per planet"),
+            );
+            None
+        }
+    }
+}
+
+/// The default pressure angle of a compliant planetary set, 20° (rad).
+const DEFAULT_PRESSURE_ANGLE: f64 = 0.349_065_850_398_865_9;
+
+/// A required field, or an error at the set's braces.
+fn required<'f>(
+    cx: &Ctxt,
+    f: &std::collections::HashMap<String, &'f ast::Field>,
+    s: &ast::GearSet,
+    key: &str,
+    how: &str,
+) -> Option<&'f ast::Field> {
+    let got = f.get(key).copied();
+    if got.is_none() {
+        cx.error_at(
+            s.brace,
+            format!(
+                "{} `{}` has no `{key}`: write `{key}: {how}`",
+                what(s),
+                s.name
+            ),
+        );
+    }
+    got
+}
+
+fn what(s: &ast::GearSet) -> &'static str {
+    match s.kind {
+        ast::SetKind::Planetary => "planetary set",
+        ast::SetKind::Differential => "differential",
+    }
+}
+
+pub(super) fn planetary(
+    train: &mut Train,
+    names: &mut Names,
+    cx: &Ctxt,
+    claims: &mut Claims,
+    s: &ast::GearSet,
+) {
+    if !claims.claim(cx, &s.name) {
+        return;
+    }
+    let name = s.name.to_string();
+    let f = fields(
+        cx,
+        &s.fields,
+        &[
+            "sun",
+            "ring",
+            "carrier",
+            "planets",
+            "planet_inertia",
+            "planet_mass",
+        ],
+        "a planetary set",
+    );
+    let sun =
+        required(cx, &f, s, "sun", "BODY(RADIUS)").and_then(|f| member_with_radius(names, cx, f));
+    let ring =
+        required(cx, &f, s, "ring", "BODY(RADIUS)").and_then(|f| member_with_radius(names, cx, f));
+    let carrier = required(cx, &f, s, "carrier", "BODY").and_then(|f| member(names, cx, f));
+    let n = required(cx, &f, s, "planets", "N").and_then(|f| count(cx, f, MAX_PLANETS));
+    let compliant = s.treatments.iter().any(|t| t.kind == "compliant");
+    let jp = required(cx, &f, s, "planet_inertia", "J").map(|e| {
+        // Rigid, the planets only add kinetic energy (zero is a massless set); compliant,
+        // each planet is a body of its own and needs an inertia.
+        let need = if compliant {
+            Need::Positive
+        } else {
+            Need::NonNegative
+        };
+        field_value(
+            train,
+            names,
+            cx,
+            e,
+            need,
+            format!("inertia of each planet of `{name}`"),
+        )
+    });
+    let mp = required(cx, &f, s, "planet_mass", "m").map(|e| {
+        field_value(
+            train,
+            names,
+            cx,
+            e,
+            Need::NonNegative,
+            format!("mass of each planet of `{name}`"),
+        )
+    });
+    let radii = match (&sun, &ring) {
+        (Some((_, rs, _)), Some((_, rr, _))) => {
+            let vs = value(
+                train,
+                names,
+                cx,
+                rs,
+                Need::Positive,
+                format!("sun radius of `{name}`"),
+            );
+            let vr = value(
+                train,
+                names,
+                cx,
+                rr,
+                Need::Positive,
+                format!("ring radius of `{name}`"),
+            );
+            Some((vs, vr, (*rs).clone(), (*rr).clone()))
+        }
+        _ => None,
+    };
+    let treatments = planetary_treatments(train, names, cx, s, &name);
+    let (Some((bs, _, ids)), Some((br, _, idr)), Some((bc, idc)), Some(n), Some(jp), Some(mp)) =
+        (sun, ring, carrier, n, jp, mp)
+    else {
+        return;
+    };
+    let Some((vs, vr, rs, rr)) = radii else {
+        return;
+    };
+    if !distinct_members(cx, &s.name, &[(bs, &ids), (br, &idr), (bc, &idc)]) {
+        return;
+    }
+    let span = s.name.span();
+    let rp_expr: Expr = parse_quote_spanned!(span=> ((#rr) - (#rs)) / 2.0);
+    let rp = derived_value(
+        train,
+        names,
+        &rp_expr,
+        Need::Positive,
+        format!("planet radius (r_ring − r_sun)/2 of `{name}`"),
+        Some(format!("rp_{name}")),
+    );
+    let rc_expr: Expr = parse_quote_spanned!(span=> ((#rs) + (#rr)) / 2.0);
+    let rc = derived_value(
+        train,
+        names,
+        &rc_expr,
+        Need::Positive,
+        format!("carrier arm r_sun + r_planet of `{name}`"),
+        Some(format!("rc_{name}")),
+    );
+    // The planets: generated bodies after every declared one.
+    let mut planets = Vec::new();
+    for k in 1..=n {
+        let pname = Ident::new(&format!("{name}_p{k}"), span);
+        if names.bodies.contains_key(&pname.to_string()) {
+            cx.error_spanned_by(
+                &s.name,
+                format!("planetary set `{name}` makes a planet body `{pname}`, which is also declared: rename the set or the body"),
+            );
+            return;
+        }
+        planets.push(add_body(train, names, pname, jp, true));
+    }
+    let (sym_s, sym_r, sym_p, sym_c) = (
+        train.value_sym(vs),
+        train.value_sym(vr),
+        train.value_sym(rp),
+        train.value_sym(rc),
+    );
+    // Orbital kinetic energy of the planets, ½·N·m_p·r_c²·Ω_c², on the carrier's speed.
+    let orbital: Vec<InertiaTerm> = bc
+        .map(|c| InertiaTerm {
+            inertia: Sym::mul(vec![
+                Sym::Num(n as f64),
+                train.value_sym(mp),
+                sym_c.clone(),
+                sym_c.clone(),
+            ]),
+            speed: vec![(c, Sym::one())],
+        })
+        .into_iter()
+        .collect();
+    // Directions of the two contacts of planet p, along the line of action (scaled by
+    // cos α in the compliant treatment).
+    let sun_dir = |p: usize, scale: &Sym| {
+        let mut w = Vec::new();
+        add_term(&mut w, bs, Sym::mul2(scale.clone(), sym_s.clone()));
+        add_term(&mut w, Some(p), Sym::mul2(scale.clone(), sym_p.clone()));
+        add_term(
+            &mut w,
+            bc,
+            Sym::neg(Sym::mul2(scale.clone(), sym_c.clone())),
+        );
+        w
+    };
+    let ring_dir = |p: usize, scale: &Sym| {
+        let mut w = Vec::new();
+        add_term(&mut w, br, Sym::mul2(scale.clone(), sym_r.clone()));
+        add_term(
+            &mut w,
+            Some(p),
+            Sym::neg(Sym::mul2(scale.clone(), sym_p.clone())),
+        );
+        add_term(
+            &mut w,
+            bc,
+            Sym::neg(Sym::mul2(scale.clone(), sym_c.clone())),
+        );
+        w
+    };
+    let mut out = Vec::new();
+    for (tname, explicit, props) in treatments {
+        let contribution = match props {
+            None => {
+                let mut carrier_row = Vec::new();
+                add_term(&mut carrier_row, bs, sym_s.clone());
+                add_term(&mut carrier_row, br, sym_r.clone());
+                add_term(
+                    &mut carrier_row,
+                    bc,
+                    Sym::neg(Sym::sum(vec![sym_s.clone(), sym_r.clone()])),
+                );
+                let mut rows = vec![carrier_row];
+                rows.extend(planets.iter().map(|&p| sun_dir(p, &Sym::one())));
+                Contribution {
+                    rows,
+                    elements: Vec::new(),
+                    inertia_terms: orbital.clone(),
+                }
+            }
+            Some(c) => {
+                let a: Expr = c
+                    .alpha
+                    .clone()
+                    .unwrap_or_else(|| parse_quote_spanned!(span=> #DEFAULT_PRESSURE_ANGLE));
+                let cos_expr: Expr = parse_quote_spanned!(span=> (#a).cos());
+                let ca = derived_value(
+                    train,
+                    names,
+                    &cos_expr,
+                    Need::Positive,
+                    format!("cosine of the pressure angle of `{name}`"),
+                    Some(format!("cos_alpha_{name}")),
+                );
+                let ca = train.value_sym(ca);
+                let mut elements = Vec::new();
+                for (k, &p) in planets.iter().enumerate() {
+                    for (prefix, w, kk, cc) in [
+                        ("sp", sun_dir(p, &ca), c.k_sun, c.c_sun),
+                        ("rp", ring_dir(p, &ca), c.k_ring, c.c_ring),
+                    ] {
+                        let ename = format!("{name}_{prefix}{}", k + 1);
+                        train.directions.push(Direction {
+                            name: ename.clone(),
+                            w: w.clone(),
+                            unit: "m",
+                        });
+                        elements.push(Element {
+                            name: ename,
+                            kind: ElemKind::CompliantMesh,
+                            w,
+                            stiffness: Some(kk),
+                            damping: cc,
+                            law: None,
+                            span: s.kw,
+                        });
+                    }
+                }
+                Contribution {
+                    rows: Vec::new(),
+                    elements,
+                    inertia_terms: orbital.clone(),
+                }
+            }
+        };
+        out.push(Treatment {
+            name: tname,
+            explicit,
+            contribution,
+        });
+    }
+    if out.is_empty() {
+        return;
+    }
+    train.treated.push(Treated {
+        name: s.name.clone(),
+        kind: TreatedKind::Planetary,
+        span: s.kw,
+        treatments: out,
+    });
+}
+
+/// The values of a compliant planetary treatment.
+struct CompliantSet {
+    k_sun: usize,
+    c_sun: Option<usize>,
+    k_ring: usize,
+    c_ring: Option<usize>,
+    /// The pressure angle as written (its value is checked and registered like any other).
+    alpha: Option<Expr>,
+}
+
+/// `rigid` and `compliant { sun_stiffness, ring_stiffness, sun_damping, ring_damping,
+/// pressure_angle }` (an implicit `rigid` when none is listed).
+fn planetary_treatments(
+    train: &mut Train,
+    names: &Names,
+    cx: &Ctxt,
+    s: &ast::GearSet,
+    name: &str,
+) -> Vec<(String, bool, Option<CompliantSet>)> {
+    let mut out: Vec<(String, bool, Option<CompliantSet>)> = Vec::new();
+    for t in &s.treatments {
+        let k = t.kind.to_string();
+        if out.iter().any(|(n, _, _)| *n == k) {
+            cx.error_spanned_by(&t.kind, format!("treatment `{k}` is given twice"));
+            continue;
+        }
+        match k.as_str() {
+            "rigid" => {
+                if let Some(f) = &t.fields {
+                    cx.error_at(f.brace, "a rigid planetary set takes no properties");
+                }
+                out.push((k, true, None));
+            }
+            "compliant" => {
+                const KEYS: [&str; 5] = [
+                    "sun_stiffness",
+                    "ring_stiffness",
+                    "sun_damping",
+                    "ring_damping",
+                    "pressure_angle",
+                ];
+                let Some(fl) = &t.fields else {
+                    cx.error_spanned_by(
+                        &t.kind,
+                        "a compliant planetary set needs `{ sun_stiffness: k, ring_stiffness: k }` (dampings and `pressure_angle` optional)",
+                    );
+                    continue;
+                };
+                let f = fields(cx, &fl.fields, &KEYS, "a compliant planetary set");
+                let mut get = |key: &str, need: Need, role: &str| {
+                    f.get(key).map(|e| {
+                        field_value(train, names, cx, e, need, format!("{role} of `{name}`"))
+                    })
+                };
+                let k_sun = get("sun_stiffness", Need::Positive, "sun–planet contact stiffness");
+                let k_ring = get(
+                    "ring_stiffness",
+                    Need::Positive,
+                    "ring–planet contact stiffness",
+                );
+                let c_sun = get("sun_damping", Need::NonNegative, "sun–planet contact damping");
+                let c_ring = get(
+                    "ring_damping",
+                    Need::NonNegative,
+                    "ring–planet contact damping",
+                );
+                let alpha = f.get("pressure_angle").map(|e| e.value.clone());
+                get("pressure_angle", Need::NonNegative, "pressure angle");
+                let (Some(k_sun), Some(k_ring)) = (k_sun, k_ring) else {
+                    cx.error_at(
+                        fl.brace,
+                        format!("compliant planetary set `{name}` needs `sun_stiffness` and `ring_stiffness`"),
+                    );
+                    continue;
+                };
+                out.push((
+                    k,
+                    true,
+                    Some(CompliantSet {
+                        k_sun,
+                        c_sun,
+                        k_ring,
+                        c_ring,
+                        alpha,
+                    }),
+                ));
+            }
+            _ => cx.error_spanned_by(
+                &t.kind,
+                format!("unknown planetary treatment `{k}` (expected `rigid` or `compliant {{ sun_stiffness, ring_stiffness, … }}`)"),
+            ),
+        }
+    }
+    if s.treatments.is_empty() {
+        out.push(("rigid".into(), false, None));
+    }
+    out
+}
+
+pub(super) fn differential(
+    train: &mut Train,
+    names: &mut Names,
+    cx: &Ctxt,
+    claims: &mut Claims,
+    s: &ast::GearSet,
+) {
+    if !claims.claim(cx, &s.name) {
+        return;
+    }
+    let name = s.name.to_string();
+    let f = fields(
+        cx,
+        &s.fields,
+        &["case", "left", "right", "spider_inertia"],
+        "a differential",
+    );
+    let case = required(cx, &f, s, "case", "BODY").and_then(|f| member(names, cx, f));
+    let left = required(cx, &f, s, "left", "BODY").and_then(|f| member(names, cx, f));
+    let right = required(cx, &f, s, "right", "BODY").and_then(|f| member(names, cx, f));
+    let spider = f.get("spider_inertia").map(|e| {
+        field_value(
+            train,
+            names,
+            cx,
+            e,
+            Need::NonNegative,
+            format!("spider inertia of `{name}`"),
+        )
+    });
+    let mut treatments: Vec<(String, bool)> = Vec::new();
+    for t in &s.treatments {
+        let k = t.kind.to_string();
+        if treatments.iter().any(|(n, _)| *n == k) {
+            cx.error_spanned_by(&t.kind, format!("treatment `{k}` is given twice"));
+            continue;
+        }
+        if k != "open" && k != "locked" {
+            cx.error_spanned_by(
+                &t.kind,
+                format!("unknown differential treatment `{k}` (expected `open` or `locked`)"),
+            );
+            continue;
+        }
+        if let Some(fl) = &t.fields {
+            cx.error_at(
+                fl.brace,
+                format!("treatment `{k}` of a differential takes no properties"),
+            );
+        }
+        treatments.push((k, true));
+    }
+    if s.treatments.is_empty() {
+        treatments.push(("open".into(), false));
+    }
+    let (Some((bc, idc)), Some((bl, idl)), Some((br, idr))) = (case, left, right) else {
+        return;
+    };
+    if !distinct_members(cx, &s.name, &[(bc, &idc), (bl, &idl), (br, &idr)]) {
+        return;
+    }
+    let term = |w: &mut Vec<(usize, Sym)>, b: Option<usize>, c: f64| add_term(w, b, Sym::Num(c));
+    let mut out = Vec::new();
+    for (tname, explicit) in treatments {
+        let contribution = if tname == "open" {
+            // Ω_case = (Ω_left + Ω_right)/2; the spiders spin at (Ω_left − Ω_right)/2.
+            let mut row = Vec::new();
+            term(&mut row, bc, 2.0);
+            term(&mut row, bl, -1.0);
+            term(&mut row, br, -1.0);
+            let mut speed = Vec::new();
+            term(&mut speed, bl, 0.5);
+            term(&mut speed, br, -0.5);
+            Contribution {
+                rows: vec![row],
+                elements: Vec::new(),
+                inertia_terms: spider
+                    .map(|j| InertiaTerm {
+                        inertia: train.value_sym(j),
+                        speed,
+                    })
+                    .into_iter()
+                    .collect(),
+            }
+        } else {
+            let mut l = Vec::new();
+            term(&mut l, bl, 1.0);
+            term(&mut l, bc, -1.0);
+            let mut r = Vec::new();
+            term(&mut r, br, 1.0);
+            term(&mut r, bc, -1.0);
+            Contribution {
+                rows: vec![l, r],
+                ..Default::default()
+            }
+        };
+        out.push(Treatment {
+            name: tname,
+            explicit,
+            contribution,
+        });
+    }
+    train.treated.push(Treated {
+        name: s.name.clone(),
+        kind: TreatedKind::Differential,
+        span: s.kw,
+        treatments: out,
+    });
+}

@@ -58,6 +58,9 @@ pub mod reference_problems;
 pub mod rodas;
 pub mod solver;
 
+// Inputs.
+pub mod signal;
+
 // Linear analysis.
 pub mod bode;
 pub mod damp;
@@ -103,6 +106,7 @@ pub use model::{
     Equations, Model, Power, Spring, Structure, TrainInfo, VariantInfo, VariantVisitor,
 };
 pub use params::{ParamError, ParamInfo, ParamKind, ParamSet};
+pub use signal::{Signal, SignalError, Table};
 pub use system::{FnSystem, OdeSystem, Plant};
 
 #[doc(no_inline)]

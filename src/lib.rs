@@ -49,6 +49,7 @@ pub mod figures;
 pub mod output;
 pub mod plot;
 pub mod study;
+pub mod tube;
 
 pub use gearbox_core::*;
 /// The built-in gear trains (the report's tiltrotor gearbox and others).

@@ -121,7 +121,12 @@ impl Draw {
             })
             .collect();
         let set = M::Params::from_values(&p).map_err(|e| TestCaseError::fail(e.to_string()))?;
-        prop_assert!(set.validate().is_ok(), "{}: {:?}", M::TRAIN, set.validate());
+        // A relation between parameters (a planet radius (r_r − r_s)/2 > 0) can fail for a
+        // draw of independent factors: such a draw is not a valid train, so it is skipped;
+        // every other validation error is a failure.
+        let check = set.validate();
+        prop_assume!(!matches!(check, Err(gearbox::ParamError::Expression { .. })));
+        prop_assert!(check.is_ok(), "{}: {:?}", M::TRAIN, check);
         Ok((set, p))
     }
 

@@ -148,6 +148,11 @@ impl Sym {
                     *c = -*c;
                     collect(t.remove(0).1, up, c, num, den);
                 }
+                // A denominator `-a - b` is `-(a + b)`: the sign joins the numeric factor.
+                Sym::Add(t) if !up && t.len() > 1 && t.iter().all(|(neg, _)| *neg) => {
+                    *c = -*c;
+                    den.push(Sym::Add(t.into_iter().map(|(_, x)| (false, x)).collect()));
+                }
                 f => {
                     if up {
                         num.push(f)

@@ -3,15 +3,23 @@
 //! * [`tiltrotor`]: the report's gearbox, variants `rigid`, `compliant`, `slip`;
 //! * [`oscillator`]: one inertia on a spring to ground (ω = √(k/J));
 //! * [`two_stage`]: a two-stage reduction with an idler and a flexible output shaft;
+//! * [`planetary`]: one planetary stage (sun driven, ring fixed, three planets), variants
+//!   `rigid` and `compliant`;
+//! * [`driveline`]: a rear-wheel-drive car in one gear with an `open` or `locked`
+//!   differential;
 //! * [`shaft10`], [`shaft50`], [`shaft200`]: a motor, a flexible shaft discretised into 10,
 //!   50 or 200 lumped inertias (`chain`), and a rotor.
 
 mod chain_train;
+mod driveline_train;
 mod oscillator_train;
+mod planetary_train;
 mod tiltrotor_train;
 mod two_stage_train;
 
 pub use chain_train::{shaft10, shaft50, shaft200};
+pub use driveline_train::driveline;
+pub use planetary_train::planetary;
 pub use oscillator_train::oscillator;
 pub use tiltrotor_train::tiltrotor;
 pub use two_stage_train::two_stage;
@@ -23,6 +31,8 @@ pub const TRAINS: &[TrainInfo] = &[
     tiltrotor::INFO,
     oscillator::INFO,
     two_stage::INFO,
+    planetary::INFO,
+    driveline::INFO,
     shaft10::INFO,
     shaft50::INFO,
     shaft200::INFO,
@@ -75,6 +85,8 @@ pub fn visit<V: VariantVisitor>(
         "tiltrotor" => tiltrotor::visit(v, visitor),
         "oscillator" => oscillator::visit(v, visitor),
         "two_stage" => two_stage::visit(v, visitor),
+        "planetary" => planetary::visit(v, visitor),
+        "driveline" => driveline::visit(v, visitor),
         "shaft10" => shaft10::visit(v, visitor),
         "shaft50" => shaft50::visit(v, visitor),
         "shaft200" => shaft200::visit(v, visitor),

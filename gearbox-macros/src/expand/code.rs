@@ -252,15 +252,21 @@ fn generalized_forces(train: &Train, v: &Variant, f: &Forces) -> Vec<Vec<(bool, 
     torque
 }
 
-/// The derivatives (one symbol per state) and the `let`s that blocks of several degrees of
-/// freedom need (their generalized forces and accelerations).
-pub fn derivatives(train: &Train, v: &Variant, f: &Forces) -> (TokenStream, Vec<Sym>) {
+/// The derivatives (one symbol per state), the `let`s that blocks of several degrees of
+/// freedom need (their generalized forces and accelerations), and the definitions of those
+/// generalized forces for the equations.
+pub fn derivatives(
+    train: &Train,
+    v: &Variant,
+    f: &Forces,
+) -> (TokenStream, Vec<Sym>, Vec<String>) {
     let krate = &train.krate;
     let mut torque = generalized_forces(train, v, f)
         .into_iter()
         .map(Some)
         .collect::<Vec<_>>();
     let mut code = TokenStream::new();
+    let mut defs = Vec::new();
     let mut acc: Vec<Option<Sym>> = vec![None; v.states.len()];
     for (c, bl) in v.blocks.iter().enumerate() {
         let k = bl.dof();
@@ -278,7 +284,12 @@ pub fn derivatives(train: &Train, v: &Variant, f: &Forces) -> (TokenStream, Vec<
                 let fj = Sym::add(torque[s].take().unwrap_or_default());
                 let name = format!("__F{c}_{j}");
                 code.extend(bind(&name, &fj));
-                let _ = &fj;
+                defs.push(format!(
+                    "F_{} = {}   (generalized force on speed({}))",
+                    coord(j),
+                    fj.text(),
+                    coord(j)
+                ));
                 Sym::name(name, format!("F_{}", coord(j)))
             })
             .collect();
@@ -386,7 +397,7 @@ pub fn derivatives(train: &Train, v: &Variant, f: &Forces) -> (TokenStream, Vec<
             State::Deflection(i) => f.rate[i].clone(),
         })
         .collect();
-    (code, derivs)
+    (code, derivs, defs)
 }
 
 /// Body `b`'s speed in the states.

@@ -86,7 +86,7 @@ pub fn variant(train: &Train, v: &Variant) -> TokenStream {
     } = code::prelude(train, v);
     let f = code::forces(train, v);
     let fcode = &f.code;
-    let (acode, derivs) = code::derivatives(train, v, &f);
+    let (acode, derivs, force_defs) = code::derivatives(train, v, &f);
     let dcode = derivs.iter().map(Sym::code);
     let (energy, p_in, p_diss) = code::energy_power(train, v);
     let (ecode, icode, dscode) = (energy.code(), p_in.code(), p_diss.code());
@@ -108,7 +108,8 @@ pub fn variant(train: &Train, v: &Variant) -> TokenStream {
         let meaning = state_meaning(train, v, *s);
         quote!((#sym, #meaning))
     });
-    let defs = definitions(train, v);
+    let mut defs = definitions(train, v);
+    defs.extend(force_defs);
     let deriv_text: Vec<String> = derivs
         .iter()
         .enumerate()

@@ -15,6 +15,7 @@ use super::elements::{Claims, add_term};
 use super::{Names, add_body, derived_value, end, field_value, fields, value};
 use crate::ast;
 use crate::ctxt::Ctxt;
+use crate::expr;
 use crate::model::{
     Contribution, Direction, ElemKind, Element, InertiaTerm, Need, Train, Treated, TreatedKind,
     Treatment,
@@ -245,6 +246,8 @@ pub(super) fn planetary(
         format!("planet radius (r_ring − r_sun)/2 of `{name}`"),
         Some(format!("rp_{name}")),
     );
+    let (sym_s, sym_r) = (train.value_sym(vs), train.value_sym(vr));
+    train.values[rp].text = Sym::div(Sym::sub(sym_r.clone(), sym_s.clone()), Sym::Num(2.0)).text();
     let rc_expr: Expr = parse_quote_spanned!(span=> ((#rs) + (#rr)) / 2.0);
     let rc = derived_value(
         train,
@@ -254,6 +257,7 @@ pub(super) fn planetary(
         format!("carrier arm r_sun + r_planet of `{name}`"),
         Some(format!("rc_{name}")),
     );
+    train.values[rc].text = Sym::div(Sym::sum(vec![sym_s.clone(), sym_r.clone()]), Sym::Num(2.0)).text();
     // The planets: generated bodies after every declared one.
     let mut planets = Vec::new();
     for k in 1..=n {
@@ -267,12 +271,7 @@ pub(super) fn planetary(
         }
         planets.push(add_body(train, names, pname, jp, true));
     }
-    let (sym_s, sym_r, sym_p, sym_c) = (
-        train.value_sym(vs),
-        train.value_sym(vr),
-        train.value_sym(rp),
-        train.value_sym(rc),
-    );
+    let (sym_p, sym_c) = (train.value_sym(rp), train.value_sym(rc));
     // Orbital kinetic energy of the planets, ½·N·m_p·r_c²·Ω_c², on the carrier's speed.
     let orbital: Vec<InertiaTerm> = bc
         .map(|c| InertiaTerm {
@@ -318,14 +317,11 @@ pub(super) fn planetary(
     for (tname, explicit, props) in treatments {
         let contribution = match props {
             None => {
+                // (r_s + r_r)·Ω_c − r_s·Ω_s − r_r·Ω_r = 0.
                 let mut carrier_row = Vec::new();
-                add_term(&mut carrier_row, bs, sym_s.clone());
-                add_term(&mut carrier_row, br, sym_r.clone());
-                add_term(
-                    &mut carrier_row,
-                    bc,
-                    Sym::neg(Sym::sum(vec![sym_s.clone(), sym_r.clone()])),
-                );
+                add_term(&mut carrier_row, bc, Sym::sum(vec![sym_s.clone(), sym_r.clone()]));
+                add_term(&mut carrier_row, bs, Sym::neg(sym_s.clone()));
+                add_term(&mut carrier_row, br, Sym::neg(sym_r.clone()));
                 let mut rows = vec![carrier_row];
                 rows.extend(planets.iter().map(|&p| sun_dir(p, &Sym::one())));
                 Contribution {
@@ -348,6 +344,7 @@ pub(super) fn planetary(
                     format!("cosine of the pressure angle of `{name}`"),
                     Some(format!("cos_alpha_{name}")),
                 );
+                train.values[ca].text = format!("cos({})", expr::text(&quote::ToTokens::to_token_stream(&a)));
                 let ca = train.value_sym(ca);
                 let mut elements = Vec::new();
                 for (k, &p) in planets.iter().enumerate() {

@@ -125,7 +125,10 @@ impl Draw {
         // draw of independent factors: such a draw is not a valid train, so it is skipped;
         // every other validation error is a failure.
         let check = set.validate();
-        prop_assume!(!matches!(check, Err(gearbox::ParamError::Expression { .. })));
+        prop_assume!(!matches!(
+            check,
+            Err(gearbox::ParamError::Expression { .. })
+        ));
         prop_assert!(check.is_ok(), "{}: {:?}", M::TRAIN, check);
         Ok((set, p))
     }

@@ -19,8 +19,8 @@ mod two_stage_train;
 
 pub use chain_train::{shaft10, shaft50, shaft200};
 pub use driveline_train::driveline;
-pub use planetary_train::planetary;
 pub use oscillator_train::oscillator;
+pub use planetary_train::planetary;
 pub use tiltrotor_train::tiltrotor;
 pub use two_stage_train::two_stage;
 

@@ -255,11 +255,7 @@ fn generalized_forces(train: &Train, v: &Variant, f: &Forces) -> Vec<Vec<(bool, 
 /// The derivatives (one symbol per state), the `let`s that blocks of several degrees of
 /// freedom need (their generalized forces and accelerations), and the definitions of those
 /// generalized forces for the equations.
-pub fn derivatives(
-    train: &Train,
-    v: &Variant,
-    f: &Forces,
-) -> (TokenStream, Vec<Sym>, Vec<String>) {
+pub fn derivatives(train: &Train, v: &Variant, f: &Forces) -> (TokenStream, Vec<Sym>, Vec<String>) {
     let krate = &train.krate;
     let mut torque = generalized_forces(train, v, f)
         .into_iter()

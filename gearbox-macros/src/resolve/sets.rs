@@ -93,7 +93,11 @@ const MAX_PLANETS: usize = 32;
 
 /// An integer literal field (`planets: 3`).
 fn count(cx: &Ctxt, f: &ast::Field, max: usize) -> Option<usize> {
-    let n = match &f.value {
+    let mut e = &f.value;
+    while let Expr::Group(g) = e {
+        e = &g.expr;
+    }
+    let n = match e {
         Expr::Lit(syn::ExprLit {
             lit: syn::Lit::Int(i),
             ..
@@ -257,7 +261,8 @@ pub(super) fn planetary(
         format!("carrier arm r_sun + r_planet of `{name}`"),
         Some(format!("rc_{name}")),
     );
-    train.values[rc].text = Sym::div(Sym::sum(vec![sym_s.clone(), sym_r.clone()]), Sym::Num(2.0)).text();
+    train.values[rc].text =
+        Sym::div(Sym::sum(vec![sym_s.clone(), sym_r.clone()]), Sym::Num(2.0)).text();
     // The planets: generated bodies after every declared one.
     let mut planets = Vec::new();
     for k in 1..=n {
@@ -319,7 +324,11 @@ pub(super) fn planetary(
             None => {
                 // (r_s + r_r)·Ω_c − r_s·Ω_s − r_r·Ω_r = 0.
                 let mut carrier_row = Vec::new();
-                add_term(&mut carrier_row, bc, Sym::sum(vec![sym_s.clone(), sym_r.clone()]));
+                add_term(
+                    &mut carrier_row,
+                    bc,
+                    Sym::sum(vec![sym_s.clone(), sym_r.clone()]),
+                );
                 add_term(&mut carrier_row, bs, Sym::neg(sym_s.clone()));
                 add_term(&mut carrier_row, br, Sym::neg(sym_r.clone()));
                 let mut rows = vec![carrier_row];
@@ -344,7 +353,8 @@ pub(super) fn planetary(
                     format!("cosine of the pressure angle of `{name}`"),
                     Some(format!("cos_alpha_{name}")),
                 );
-                train.values[ca].text = format!("cos({})", expr::text(&quote::ToTokens::to_token_stream(&a)));
+                train.values[ca].text =
+                    format!("cos({})", expr::text(&quote::ToTokens::to_token_stream(&a)));
                 let ca = train.value_sym(ca);
                 let mut elements = Vec::new();
                 for (k, &p) in planets.iter().enumerate() {

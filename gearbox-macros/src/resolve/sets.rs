@@ -250,6 +250,8 @@ pub(super) fn planetary(
         format!("planet radius (r_ring − r_sun)/2 of `{name}`"),
         Some(format!("rp_{name}")),
     );
+    // A planet radius that is not positive is the ring's fault: point there.
+    train.values[rp].span = expr::span_of(&rr);
     let (sym_s, sym_r) = (train.value_sym(vs), train.value_sym(vr));
     train.values[rp].text = Sym::div(Sym::sub(sym_r.clone(), sym_s.clone()), Sym::Num(2.0)).text();
     let rc_expr: Expr = parse_quote_spanned!(span=> ((#rs) + (#rr)) / 2.0);

@@ -1,0 +1,15 @@
+gearbox::gear_train! {
+    pub train t {
+        param j = 1.0;
+        param r = 0.1;
+        input tq;
+        body sun { inertia: j }
+        body carrier { inertia: j }
+        planetary stage {
+            sun: sun(r), ring: ground(0.3), carrier: carrier,
+            planet_inertia: j, planet_mass: j,
+        }
+        torque tq -> sun;
+    }
+}
+fn main() {}

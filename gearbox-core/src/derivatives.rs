@@ -27,10 +27,27 @@ use nalgebra::{DMatrix, SMatrix, SVector};
 use num_dual::{Dual64, DualNum, DualSVec64};
 
 use crate::Model;
+use crate::model::SwitchMode;
 use crate::params::{ParamError, ParamSet};
 
 fn lift<D: DualNum<Primitive = f64> + Copy>(v: &[f64]) -> Vec<D> {
     v.iter().map(|&a| D::from(a)).collect()
+}
+
+/// The right-hand side, in a switching element mode when one is given (else the model's
+/// own [`Model::rhs`]).
+#[inline(always)]
+fn eval<M: Model<N>, D: DualNum<Primitive = f64> + Copy, const N: usize>(
+    model: &M,
+    p: &[D],
+    x: &[D; N],
+    u: &[D],
+    mode: Option<&SwitchMode>,
+) -> [D; N] {
+    match mode {
+        None => model.rhs(p, x, u),
+        Some(m) => model.rhs_in(p, x, u, m),
+    }
 }
 
 /// `f(x, u; p)` in f64.
@@ -61,10 +78,23 @@ pub fn jacobian_x<M: Model<N>, const N: usize>(
     x: &SVector<f64, N>,
     u: &[f64],
 ) -> (SVector<f64, N>, SMatrix<f64, N, N>) {
+    jacobian_x_in(model, p, x, u, None)
+}
+
+/// [`jacobian_x`] in a mode of the switching elements ([`Model::rhs_in`]); `None` is the
+/// model's own [`Model::rhs`].
+#[inline]
+pub fn jacobian_x_in<M: Model<N>, const N: usize>(
+    model: &M,
+    p: &[f64],
+    x: &SVector<f64, N>,
+    u: &[f64],
+    mode: Option<&SwitchMode>,
+) -> (SVector<f64, N>, SMatrix<f64, N, N>) {
     if const { N <= ONE_PASS_MAX } {
-        jacobian_x_one_pass(model, p, x, u)
+        one_pass(model, p, x, u, mode)
     } else {
-        jacobian_x_chunked(model, p, x, u)
+        chunked(model, p, x, u, mode)
     }
 }
 
@@ -76,11 +106,22 @@ pub fn jacobian_x_one_pass<M: Model<N>, const N: usize>(
     x: &SVector<f64, N>,
     u: &[f64],
 ) -> (SVector<f64, N>, SMatrix<f64, N, N>) {
+    one_pass(model, p, x, u, None)
+}
+
+#[inline]
+fn one_pass<M: Model<N>, const N: usize>(
+    model: &M,
+    p: &[f64],
+    x: &SVector<f64, N>,
+    u: &[f64],
+    mode: Option<&SwitchMode>,
+) -> (SVector<f64, N>, SMatrix<f64, N, N>) {
     let pd: Vec<DualSVec64<N>> = lift(p);
     let ud: Vec<DualSVec64<N>> = lift(u);
     let xd: [DualSVec64<N>; N] =
         core::array::from_fn(|i| DualSVec64::<N>::from_re(x[i]).derivative(i));
-    let f = model.rhs(&pd, &xd, &ud);
+    let f = eval(model, &pd, &xd, &ud, mode);
     let mut jac = SMatrix::<f64, N, N>::zeros();
     let mut val = SVector::<f64, N>::zeros();
     for (i, fi) in f.iter().enumerate() {
@@ -141,11 +182,21 @@ pub fn jacobian_x_chunked<M: Model<N>, const N: usize>(
     x: &SVector<f64, N>,
     u: &[f64],
 ) -> (SVector<f64, N>, SMatrix<f64, N, N>) {
+    chunked(model, p, x, u, None)
+}
+
+fn chunked<M: Model<N>, const N: usize>(
+    model: &M,
+    p: &[f64],
+    x: &SVector<f64, N>,
+    u: &[f64],
+    mode: Option<&SwitchMode>,
+) -> (SVector<f64, N>, SMatrix<f64, N, N>) {
     let pd: Vec<DualSVec64<CHUNK>> = lift(p);
     let ud: Vec<DualSVec64<CHUNK>> = lift(u);
     let mut out = heap_zeroed::<N>();
     for j0 in (0..N).step_by(CHUNK) {
-        let f = model.rhs(&pd, &seed_block(x, j0), &ud);
+        let f = eval(model, &pd, &seed_block(x, j0), &ud, mode);
         let width = CHUNK.min(N - j0);
         for (i, fi) in f.iter().enumerate() {
             out.0[i] = fi.re;
@@ -167,6 +218,17 @@ pub fn jacobian_u<M: Model<N>, const N: usize>(
     x: &SVector<f64, N>,
     u: &[f64],
 ) -> DMatrix<f64> {
+    jacobian_u_in(model, p, x, u, None)
+}
+
+/// [`jacobian_u`] in a mode of the switching elements.
+pub fn jacobian_u_in<M: Model<N>, const N: usize>(
+    model: &M,
+    p: &[f64],
+    x: &SVector<f64, N>,
+    u: &[f64],
+    mode: Option<&SwitchMode>,
+) -> DMatrix<f64> {
     let pd: Vec<Dual64> = lift(p);
     let xd: [Dual64; N] = core::array::from_fn(|i| Dual64::from(x[i]));
     let mut b = DMatrix::zeros(N, u.len());
@@ -182,7 +244,7 @@ pub fn jacobian_u<M: Model<N>, const N: usize>(
                 }
             })
             .collect();
-        let f = model.rhs(&pd, &xd, &ud);
+        let f = eval(model, &pd, &xd, &ud, mode);
         for i in 0..N {
             b[(i, k)] = f[i].eps;
         }

@@ -46,6 +46,7 @@
 //! ```
 
 pub mod block_solve;
+pub mod constrained;
 pub mod derivatives;
 pub mod model;
 pub mod params;
@@ -58,6 +59,7 @@ pub mod ode45;
 pub mod reference_problems;
 pub mod rodas;
 pub mod solver;
+pub mod switching;
 
 // Inputs.
 pub mod signal;
@@ -102,9 +104,13 @@ pub use verify::{
     EquationCheck, VerifyError, VerifyOptions, VerifyReport, verify_jacobian, verify_rhs,
 };
 
-pub use derivatives::{energy_residual, jacobian_u, jacobian_x, output_row, rhs, sensitivity};
+pub use derivatives::{
+    energy_residual, jacobian_u, jacobian_u_in, jacobian_x, jacobian_x_in, output_row, rhs,
+    sensitivity,
+};
 pub use model::{
-    Equations, Model, Power, Spring, Structure, TrainInfo, VariantInfo, VariantVisitor,
+    Equations, MAX_SWITCHES, Model, Phase, Power, Spring, Structure, SwitchInfo, SwitchKind,
+    SwitchMode, SwitchValues, TrainInfo, VariantInfo, VariantVisitor,
 };
 pub use params::{ParamError, ParamInfo, ParamKind, ParamSet};
 pub use signal::{Signal, SignalError, Table};
@@ -119,8 +125,11 @@ pub use num_dual;
 #[doc(hidden)]
 pub mod __private {
     pub use crate::block_solve::solve_spd;
+    pub use crate::constrained::constrained;
+    pub use crate::switching::{natural_phase, switch_values_of};
     pub use crate::model::{
-        Equations, Model, Power, Spring, Structure, TrainInfo, VariantInfo, VariantVisitor,
+        Equations, Model, Phase, Power, Spring, Structure, SwitchInfo, SwitchKind, SwitchMode,
+        SwitchValues, TrainInfo, VariantInfo, VariantVisitor,
     };
     pub use crate::params::{
         ParamError, ParamInfo, ParamKind, ParamSet, check_expression, check_param,
@@ -130,7 +139,7 @@ pub mod __private {
         stringify,
     };
     pub use gearbox_macros::gear_train_impl;
-    pub use num_dual::DualNum;
+    pub use num_dual::{Dual64, DualNum};
     pub use std::{string::String, vec::Vec};
 }
 

@@ -95,6 +95,150 @@ impl Structure {
     }
 }
 
+/// The most switching elements (clutches, brakes, freewheels, lossy meshes, backlash
+/// contacts) a train may have: a [`SwitchMode`] is a fixed array of this size.
+pub const MAX_SWITCHES: usize = 32;
+
+/// What kind of switching element a [`SwitchInfo`] describes.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum SwitchKind {
+    /// A friction clutch between two bodies, or a brake (a clutch to ground): kinetic and
+    /// static torque capacities; stuck, sliding either way, or free (no capacity).
+    Clutch,
+    /// A one-way clutch: locked while the driving side would overrun the driven one, else
+    /// free to overrun (with an optional drag and holding capacity in that direction).
+    Freewheel,
+    /// A rigid mesh with efficiencies by the direction of power flow, which can self-lock.
+    Lossy,
+    /// A contact with play (a compliant mesh or a shaft with backlash).
+    Backlash,
+}
+
+/// A switching element of a variant, for the mode logic and listings.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct SwitchInfo {
+    /// The element's name as declared.
+    pub name: &'static str,
+    /// Its kind.
+    pub kind: SwitchKind,
+}
+
+/// The phase of one switching element.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Default)]
+pub enum Phase {
+    /// Sliding (clutch), rolling (lossy mesh) or in contact (backlash) in the positive sense:
+    /// slip > 0, or deflection beyond +b/2.
+    #[default]
+    Forward,
+    /// The same in the negative sense.
+    Backward,
+    /// Held: the slip is zero and the element is a rigid constraint whose torque is its
+    /// multiplier (a locked clutch or freewheel, a self-locked lossy mesh).
+    Stuck,
+    /// Transmits nothing: a clutch without capacity, a backlash inside its gap.
+    Free,
+}
+
+/// The discrete state of a variant: one [`Phase`] per switching element (in the order of
+/// [`Model::SWITCHES`]) and, for a lossy mesh, which side drives.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub struct SwitchMode {
+    len: u8,
+    phase: [Phase; MAX_SWITCHES],
+    /// Lossy meshes: `true` when gear `a` drives (power flows a → b).
+    a_drives: [bool; MAX_SWITCHES],
+}
+
+impl Default for SwitchMode {
+    fn default() -> Self {
+        SwitchMode::new(0)
+    }
+}
+
+impl SwitchMode {
+    /// `n` elements, all [`Phase::Forward`], gear `a` driving.
+    pub fn new(n: usize) -> Self {
+        SwitchMode {
+            len: n.min(MAX_SWITCHES) as u8,
+            phase: [Phase::Forward; MAX_SWITCHES],
+            a_drives: [true; MAX_SWITCHES],
+        }
+    }
+
+    /// Number of elements.
+    pub fn len(&self) -> usize {
+        self.len as usize
+    }
+
+    /// Whether there are none.
+    pub fn is_empty(&self) -> bool {
+        self.len == 0
+    }
+
+    /// The phase of element `i` ([`Phase::Forward`] beyond the last).
+    #[inline]
+    pub fn phase(&self, i: usize) -> Phase {
+        self.phase.get(i).copied().unwrap_or_default()
+    }
+
+    /// Set the phase of element `i`.
+    pub fn set_phase(&mut self, i: usize, p: Phase) {
+        if i < self.len() {
+            self.phase[i] = p;
+        }
+    }
+
+    /// Lossy mesh `i`: whether gear `a` drives.
+    #[inline]
+    pub fn a_drives(&self, i: usize) -> bool {
+        self.a_drives.get(i).copied().unwrap_or(true)
+    }
+
+    /// Set which side of lossy mesh `i` drives.
+    pub fn set_a_drives(&mut self, i: usize, a: bool) {
+        if i < self.len() {
+            self.a_drives[i] = a;
+        }
+    }
+
+    /// The phases, in element order.
+    pub fn phases(&self) -> &[Phase] {
+        &self.phase[..self.len()]
+    }
+}
+
+/// What the mode logic needs of one switching element at a state, in a mode (see
+/// [`Model::switch_values`]). Units are those of the element: N·m and rad/s for clutches,
+/// brakes, freewheels and lossy meshes (referred to gear `a`), N or N·m and m or rad for a
+/// backlash contact.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct SwitchValues {
+    /// Clutch, brake, freewheel: the slip speed `w·Ω` (first body minus second); lossy
+    /// mesh: the speed of gear `a` relative to its housing; backlash: the deflection.
+    pub slip: f64,
+    /// Its time derivative in this mode.
+    pub slip_rate: f64,
+    /// The torque the element transmits along its direction: the constraint torque when
+    /// [`Phase::Stuck`], the friction torque when sliding; lossy mesh: the loss torque
+    /// referred to gear `a` (the one stuck would need, when stuck); backlash: the contact
+    /// force.
+    pub force: f64,
+    /// Kinetic (sliding) capacity at this slip speed, ≥ 0.
+    pub kinetic: f64,
+    /// When stuck, the element holds while `lower ≤ force ≤ upper` (a clutch `±` its static
+    /// capacity; a freewheel `[−overrun capacity, +∞)`; a lossy mesh the band its efficiencies
+    /// allow for the torque gear `a` receives).
+    pub lower: f64,
+    /// See [`lower`](Self::lower).
+    pub upper: f64,
+    /// Clutch: engaged (static capacity > 0); otherwise free.
+    pub engaged: bool,
+    /// Lossy mesh: the tooth force's sign decides which side drives (`> 0`: gear `a`).
+    pub drive: f64,
+    /// Backlash: half the play.
+    pub half_gap: f64,
+}
+
 /// A generated gear-train variant with `N` states.
 ///
 /// Implemented by the code `gear_train!` generates; the methods are also callable by hand.
@@ -136,6 +280,63 @@ pub trait Model<const N: usize>: Copy + Default + core::fmt::Debug + Send + Sync
 
     /// Reflected inertias and linear springs, for undamped modal analysis.
     fn structure(&self, p: &[f64]) -> Structure;
+
+    /// The switching elements (clutches, brakes, freewheels, lossy meshes, backlash
+    /// contacts), in declaration order; empty for a smooth model.
+    const SWITCHES: &'static [SwitchInfo] = &[];
+
+    /// The state equations in `mode`: sliding elements with their kinetic torque, stuck ones
+    /// as constraints whose torques are solved together, backlash contacts by their phase.
+    /// For a smooth model the same as [`rhs`](Self::rhs).
+    #[inline]
+    fn rhs_in<D: DualNum<Primitive = f64> + Copy>(
+        &self,
+        p: &[D],
+        x: &[D; N],
+        u: &[D],
+        mode: &SwitchMode,
+    ) -> [D; N] {
+        let _ = mode;
+        self.rhs(p, x, u)
+    }
+
+    /// Input and dissipated power in `mode`.
+    fn power_in<D: DualNum<Primitive = f64> + Copy>(
+        &self,
+        p: &[D],
+        x: &[D; N],
+        u: &[D],
+        mode: &SwitchMode,
+    ) -> Power<D> {
+        let _ = mode;
+        self.power(p, x, u)
+    }
+
+    /// Output `index` in `mode` (an element's transmitted torque depends on it).
+    fn output_in<D: DualNum<Primitive = f64> + Copy>(
+        &self,
+        index: usize,
+        p: &[D],
+        x: &[D; N],
+        u: &[D],
+        mode: &SwitchMode,
+    ) -> D {
+        let _ = (u, mode);
+        self.output(index, p, x)
+    }
+
+    /// The values the mode logic needs of every switching element, in `mode`, written to
+    /// `out` (one per [`SWITCHES`](Self::SWITCHES) entry).
+    fn switch_values(
+        &self,
+        p: &[f64],
+        x: &[f64; N],
+        u: &[f64],
+        mode: &SwitchMode,
+        out: &mut [SwitchValues],
+    ) {
+        let _ = (p, x, u, mode, out);
+    }
 
     /// Index of the named output, if declared.
     fn output_index(&self, name: &str) -> Option<usize> {

@@ -28,6 +28,9 @@ pub mod kw {
     syn::custom_keyword!(planetary);
     syn::custom_keyword!(differential);
     syn::custom_keyword!(on);
+    syn::custom_keyword!(clutch);
+    syn::custom_keyword!(brake);
+    syn::custom_keyword!(freewheel);
 }
 
 /// The whole macro input: `$crate; <docs> <vis> train NAME { items }`.
@@ -155,6 +158,25 @@ pub struct GearSet {
     pub treatments: Vec<Treatment>,
 }
 
+/// Which switching friction element a [`Switch`] is.
+#[derive(Clone, Copy, PartialEq, Eq, Debug)]
+pub enum SwitchDeclKind {
+    Clutch,
+    Brake,
+    Freewheel,
+}
+
+/// `clutch NAME: A -> B { kinetic: …, static: … }`, `brake NAME: A { … }`,
+/// `freewheel NAME: A -> B [{ … }]`.
+pub struct Switch {
+    pub kind: SwitchDeclKind,
+    pub kw: Span,
+    pub name: Ident,
+    pub a: Ident,
+    pub b: Option<Ident>,
+    pub fields: Option<Fields>,
+}
+
 pub struct Friction {
     pub kw: Span,
     pub name: Option<Ident>,
@@ -196,6 +218,7 @@ pub enum Item {
     Output(Output),
     Variant(VariantDecl),
     Set(GearSet),
+    Switch(Switch),
     /// Replaced by bodies and shafts right after parsing (`chain::unroll`).
     Chain(Chain),
 }

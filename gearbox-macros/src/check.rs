@@ -82,6 +82,14 @@ pub fn problems(problems: &[Problem], cx: &Ctxt) {
             Problem::UnknownElement { name, span } => {
                 cx.error_at(*span, format!("`{name}` is not a declared element"))
             }
+            Problem::NoTorque {
+                variant,
+                name,
+                span,
+            } => cx.error_at(
+                *span,
+                format!("`{name}` transmits no force of its own in variant `{variant}`: a rigid mesh is a constraint, eliminated with the block it joins (ask for the torque of a shaft, damper, friction law, compliant mesh, clutch, brake or freewheel)"),
+            ),
         }
     }
 }

@@ -66,6 +66,21 @@ pub fn check_idents(cx: &Ctxt, expr: &Expr, known: &HashSet<String>, what: &str,
     .visit_expr(expr);
 }
 
+/// The single-segment identifiers an expression reads (variables, parameters, inputs).
+pub fn idents(expr: &Expr) -> Vec<String> {
+    struct Collect(Vec<String>);
+    impl<'a> Visit<'a> for Collect {
+        fn visit_expr_path(&mut self, p: &'a syn::ExprPath) {
+            if p.qself.is_none() && p.path.segments.len() == 1 {
+                self.0.push(p.path.segments[0].ident.to_string());
+            }
+        }
+    }
+    let mut c = Collect(Vec::new());
+    c.visit_expr(expr);
+    c.0
+}
+
 /// The expression rewritten so that it computes in `D`: numeric literals in value position
 /// become `D::from(lit)` (arguments of method calls such as `powi(3)` stay as written).
 /// The result carries the user's spans, so a type error lands on the user's expression.

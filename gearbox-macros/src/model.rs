@@ -92,16 +92,35 @@ pub struct Element {
     pub kind: ElemKind,
     /// Nonzero entries of the direction `w` over bodies (ground omitted).
     pub w: Vec<(usize, Sym)>,
+    /// A linear spring's stiffness.
     pub stiffness: Option<usize>,
+    /// A nonlinear spring: its force as a law of the deflection, and optionally its stored
+    /// energy (else the law's integral by Gauss–Legendre quadrature).
+    pub spring_law: Option<UserLaw>,
+    pub energy_law: Option<UserLaw>,
     pub damping: Option<usize>,
+    /// A friction law of the sliding speed.
     pub law: Option<Law>,
+    /// Backlash: the spring and damper act only outside a gap.
+    pub play: Option<Play>,
     /// The declaring token, for errors.
     pub span: Span,
 }
 
+/// The play of a contact: total gap `b` (free range `±b/2`) and how damping acts at
+/// contact.
+#[derive(Clone, Copy)]
+pub struct Play {
+    pub backlash: usize,
+    /// `limited`: the damping torque is limited by the spring torque (Modelica's
+    /// ElastoBacklash, continuous at contact); else the contact force is clipped at zero
+    /// (ElastoBacklash2: it never pulls).
+    pub limited: bool,
+}
+
 impl Element {
     pub fn is_spring(&self) -> bool {
-        self.stiffness.is_some()
+        self.stiffness.is_some() || self.spring_law.is_some()
     }
 }
 
@@ -166,11 +185,41 @@ pub struct Torque {
     pub body: usize,
 }
 
+/// A law the user writes for a capacity or a spring: an expression of the parameters and
+/// inputs, or a closure of one variable (`|w| …`, `|d| …`).
+#[derive(Clone)]
+pub struct UserLaw {
+    pub var: Option<Ident>,
+    pub body: Expr,
+}
+
+/// What kind of switching element (mirrors gearbox-core's `SwitchKind`).
+#[derive(Clone, Copy, PartialEq, Eq, Debug)]
+pub enum SwitchKind {
+    /// A clutch, or a brake (a clutch to ground).
+    Clutch,
+    Freewheel,
+}
+
+/// A clutch, brake or freewheel: a direction (slip `w·Ω`) and capacities.
+pub struct SwitchElem {
+    pub name: String,
+    pub kind: SwitchKind,
+    pub w: Vec<(usize, Sym)>,
+    pub span: Span,
+    /// Sliding torque as a law of the slip speed's magnitude (≥ 0); none: zero.
+    pub kinetic: Option<UserLaw>,
+    /// Breakaway torque; none: the kinetic one at zero slip.
+    pub holding: Option<UserLaw>,
+}
+
 /// A term of an output: coefficient × angle/speed/deflection.
 pub enum Target {
     Angle(usize),
     Speed(usize),
     Deflection(String, Span),
+    /// The force an element transmits (not a combination of the states).
+    Torque(String, Span),
 }
 
 pub struct Output {
@@ -214,6 +263,8 @@ pub struct Train {
     /// Meshes, planetary sets and differentials, in declaration order.
     pub treated: Vec<Treated>,
     pub torques: Vec<Torque>,
+    /// Clutches, brakes and freewheels, in declaration order: in every variant.
+    pub switches: Vec<SwitchElem>,
     pub outputs: Vec<Output>,
     pub decls: Vec<VariantDecl>,
     pub directions: Vec<Direction>,

@@ -110,7 +110,8 @@ impl Parse for Fields {
         let brace = braced!(content in input);
         let mut fields = Vec::new();
         while !content.is_empty() {
-            let key: Ident = content.parse()?;
+            // `static` (a clutch's capacity) is a Rust keyword: keys are any identifier.
+            let key: Ident = content.call(syn::ext::IdentExt::parse_any)?;
             content.parse::<Token![:]>()?;
             let value: Expr = content.parse()?;
             fields.push(Field {
@@ -166,6 +167,10 @@ impl Parse for Item {
         }
         if lookahead.peek(kw::planetary) || lookahead.peek(kw::differential) {
             return parse_set(input).map(Item::Set);
+        }
+        if lookahead.peek(kw::clutch) || lookahead.peek(kw::brake) || lookahead.peek(kw::freewheel)
+        {
+            return parse_switch(input).map(Item::Switch);
         }
         if lookahead.peek(kw::param) {
             input.parse::<kw::param>()?;
@@ -318,6 +323,44 @@ impl Parse for Item {
             Err(lookahead.error())
         }
     }
+}
+
+/// `clutch NAME: A -> B { … }`, `brake NAME: A [-> ground] { … }`, `freewheel NAME: A -> B
+/// [{ … }]`.
+fn parse_switch(input: ParseStream) -> syn::Result<Switch> {
+    let (kind, kw) = if input.peek(kw::clutch) {
+        (SwitchDeclKind::Clutch, input.parse::<kw::clutch>()?.span)
+    } else if input.peek(kw::brake) {
+        (SwitchDeclKind::Brake, input.parse::<kw::brake>()?.span)
+    } else {
+        (
+            SwitchDeclKind::Freewheel,
+            input.parse::<kw::freewheel>()?.span,
+        )
+    };
+    let name: Ident = input.parse()?;
+    input.parse::<Token![:]>()?;
+    let a: Ident = input.call(syn::ext::IdentExt::parse_any)?;
+    let b = if input.peek(Token![->]) {
+        input.parse::<Token![->]>()?;
+        Some(input.call(syn::ext::IdentExt::parse_any)?)
+    } else {
+        None
+    };
+    let fields = if input.peek(syn::token::Brace) {
+        Some(input.parse::<Fields>()?)
+    } else {
+        None
+    };
+    opt_semi(input)?;
+    Ok(Switch {
+        kind,
+        kw,
+        name,
+        a,
+        b,
+        fields,
+    })
 }
 
 /// A treatment: its name, then its properties in braces if it has any.

@@ -7,10 +7,12 @@
 //!   `rigid` and `compliant`;
 //! * [`driveline`]: a rear-wheel-drive car in one gear with an `open` or `locked`
 //!   differential;
+//! * [`clutch_pair`]: an engine and a load joined by a friction clutch with stick–slip;
 //! * [`shaft10`], [`shaft50`], [`shaft200`]: a motor, a flexible shaft discretised into 10,
 //!   50 or 200 lumped inertias (`chain`), and a rotor.
 
 mod chain_train;
+mod clutch_pair_train;
 mod driveline_train;
 mod oscillator_train;
 mod planetary_train;
@@ -18,6 +20,7 @@ mod tiltrotor_train;
 mod two_stage_train;
 
 pub use chain_train::{shaft10, shaft50, shaft200};
+pub use clutch_pair_train::clutch_pair;
 pub use driveline_train::driveline;
 pub use oscillator_train::oscillator;
 pub use planetary_train::planetary;
@@ -33,6 +36,7 @@ pub const TRAINS: &[TrainInfo] = &[
     two_stage::INFO,
     planetary::INFO,
     driveline::INFO,
+    clutch_pair::INFO,
     shaft10::INFO,
     shaft50::INFO,
     shaft200::INFO,
@@ -87,6 +91,7 @@ pub fn visit<V: VariantVisitor>(
         "two_stage" => two_stage::visit(v, visitor),
         "planetary" => planetary::visit(v, visitor),
         "driveline" => driveline::visit(v, visitor),
+        "clutch_pair" => clutch_pair::visit(v, visitor),
         "shaft10" => shaft10::visit(v, visitor),
         "shaft50" => shaft50::visit(v, visitor),
         "shaft200" => shaft200::visit(v, visitor),

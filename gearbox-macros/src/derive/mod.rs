@@ -67,7 +67,32 @@ pub struct Variant {
     pub speeds: Vec<(usize, usize)>,
     pub states: Vec<State>,
     /// Output expressions in the state symbols.
-    pub outputs: Vec<Sym>,
+    pub outputs: Vec<OutputExpr>,
+    /// The switching elements: the train's clutches, brakes and freewheels, then the
+    /// elements with backlash.
+    pub switches: Vec<SwitchRef>,
+}
+
+/// A switching element of a variant: a clutch, brake or freewheel of the train, or a force
+/// element with backlash.
+#[derive(Clone, Copy, PartialEq, Eq, Debug)]
+pub enum SwitchRef {
+    Friction(usize),
+    Backlash(usize),
+}
+
+/// An output: a combination of the states, or an element's transmitted torque.
+#[derive(Clone)]
+pub enum OutputExpr {
+    Linear(Sym),
+    Torque { coef: Sym, of: ForceRef },
+}
+
+/// A force element of a variant, or a switching element of the train.
+#[derive(Clone, Copy, PartialEq, Eq, Debug)]
+pub enum ForceRef {
+    Element(usize),
+    Switch(usize),
 }
 
 /// What the derivation found wrong, for `check.rs` to report.
@@ -98,6 +123,13 @@ pub enum Problem {
     },
     /// An output names an element that does not exist.
     UnknownElement { name: String, span: Span },
+    /// An output asks for a torque the variant does not have as a force (a rigid mesh's is
+    /// eliminated with its constraint).
+    NoTorque {
+        variant: String,
+        name: String,
+        span: Span,
+    },
 }
 
 /// Derive every variant of the train.
@@ -160,7 +192,18 @@ fn derive_variant(
         speeds: Vec::new(),
         states: Vec::new(),
         outputs: Vec::new(),
+        switches: Vec::new(),
     };
+    v.switches = (0..train.switches.len())
+        .map(SwitchRef::Friction)
+        .chain(
+            v.elements
+                .iter()
+                .enumerate()
+                .filter(|(_, e)| e.play.is_some())
+                .map(|(i, _)| SwitchRef::Backlash(i)),
+        )
+        .collect();
     let all_speeds: Vec<(usize, usize)> = v
         .blocks
         .iter()
@@ -243,6 +286,11 @@ fn derive_variant(
 }
 
 impl Variant {
+    /// Index of the switching element that is force element `e`'s backlash, if any.
+    pub fn backlash_switch(&self, e: usize) -> Option<usize> {
+        self.switches.iter().position(|s| *s == SwitchRef::Backlash(e))
+    }
+
     /// State index of coordinate `coord` of block `block`.
     pub fn speed_state(&self, block: usize, coord: usize) -> usize {
         self.states

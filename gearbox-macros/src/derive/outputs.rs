@@ -4,7 +4,7 @@
 //! states (reduced against the springs' basis: linear in a chain's length).
 
 use super::springs::Springs;
-use super::{Problem, SpringRole, Variant};
+use super::{ForceRef, OutputExpr, Problem, SpringRole, Variant};
 use crate::linalg::{Coef, Row, axpy};
 use crate::model::{Target, Train};
 use crate::sym::Sym;
@@ -19,10 +19,40 @@ pub(super) fn derive(
     envs: &[Vec<f64>],
     v: &Variant,
     springs: &Springs,
-) -> Result<Vec<Sym>, Vec<Problem>> {
+) -> Result<Vec<OutputExpr>, Vec<Problem>> {
     let mut outs = Vec::new();
     let mut problems = Vec::new();
     for o in &train.outputs {
+        if let [(coef, Target::Torque(name, span))] = o.terms.as_slice() {
+            let of = match v.elements.iter().position(|e| e.name == *name) {
+                Some(i) => Some(ForceRef::Element(i)),
+                None => train
+                    .switches
+                    .iter()
+                    .position(|s| s.name == *name)
+                    .map(ForceRef::Switch),
+            };
+            match of {
+                Some(of) => outs.push(OutputExpr::Torque {
+                    coef: coef.clone(),
+                    of,
+                }),
+                None if train.directions.iter().any(|d| d.name == *name)
+                    || train.treated.iter().any(|t| t.name == name.as_str()) =>
+                {
+                    problems.push(Problem::NoTorque {
+                        variant: v.name.clone(),
+                        name: name.clone(),
+                        span: *span,
+                    })
+                }
+                None => problems.push(Problem::UnknownElement {
+                    name: name.clone(),
+                    span: *span,
+                }),
+            }
+            continue;
+        }
         // The output over the states (speeds and deflections), and its angles over the
         // block coordinates (the speed-state columns), still to be reduced.
         let mut lin = Row::new();
@@ -51,6 +81,7 @@ pub(super) fn derive(
                         &v.in_states_coef(train, envs, &w),
                     );
                 }
+                Target::Torque(..) => {}
                 Target::Deflection(name, span) => {
                     match v.elements.iter().position(|e| e.name == *name) {
                         Some(i) if v.elements[i].is_spring() => match &v.roles[i] {
@@ -109,7 +140,7 @@ pub(super) fn derive(
             .filter(|(_, k)| !k.is_zero())
             .map(|(s, k)| Sym::mul2(k.sym, state_sym(s)))
             .collect();
-        outs.push(Sym::sum(terms));
+        outs.push(OutputExpr::Linear(Sym::sum(terms)));
     }
     if problems.is_empty() {
         Ok(outs)

@@ -170,6 +170,21 @@ pub fn deflection_sym(v: &Variant, e: usize) -> Option<Sym> {
     }
 }
 
+/// A law of the deflection applied to `d` (code and text).
+pub fn law_sym(law: &crate::model::UserLaw, d: &Sym) -> Sym {
+    let body = expr::generic(&law.body);
+    let dc = d.code();
+    let text_d = d.text();
+    let (code, text) = match &law.var {
+        Some(var) => (
+            quote!({ let #var: D = #dc; #body }),
+            expr::text_substituted(&law.body, &var.to_string(), &format!("({text_d})")),
+        ),
+        None => (body, expr::text(&quote::ToTokens::to_token_stream(&law.body))),
+    };
+    Sym::Raw(text, code)
+}
+
 /// Rate and force of every active element, as `let`s, with their symbols.
 pub struct Forces {
     pub code: TokenStream,
@@ -198,13 +213,70 @@ pub fn forces(train: &Train, v: &Variant) -> Forces {
             }
             _ => deflection_sym(v, i),
         };
-        let spring = match (e.stiffness, &d) {
-            (Some(k), Some(d)) => Some(Sym::mul2(train.value_sym(k), d.clone())),
+        let spring = match (e.stiffness, &e.spring_law, &d) {
+            (Some(k), _, Some(d)) => Some(Sym::mul2(train.value_sym(k), d.clone())),
+            (None, Some(law), Some(d)) => Some(law_sym(law, d)),
             _ => None,
         };
         let damper = e
             .damping
             .map(|c| Sym::mul2(train.value_sym(c), rname.clone()));
+        if let (Some(play), Some(d), Some(c)) = (e.play, &d, v.backlash_switch(i)) {
+            // Backlash: the spring and damper act outside the gap, as the phase says.
+            let krate = &train.krate;
+            let half = Sym::mul2(Sym::Num(0.5), train.value_sym(play.backlash));
+            let spring_at = |dd: Sym| match (e.stiffness, &e.spring_law) {
+                (Some(k), _) => Sym::mul2(train.value_sym(k), dd),
+                (None, Some(law)) => law_sym(law, &dd),
+                _ => Sym::zero(),
+            };
+            let fwd = spring_at(Sym::name("__dl", "")).code();
+            let damp = damper.clone().unwrap_or_else(Sym::zero).code();
+            let (dc, hc) = (d.code(), half.code());
+            let zero = quote!(<D as ::core::convert::From<f64>>::from(0.0));
+            let (on_fwd, on_bwd) = if play.limited {
+                (
+                    quote!(if __r.re() <= 0.0 { #zero } else if __s.re() < __c.re() { __s + __s } else { __r }),
+                    quote!(if __r.re() >= 0.0 { #zero } else if __s.re() > __c.re() { __s + __s } else { __r }),
+                )
+            } else {
+                (
+                    quote!(if __r.re() > 0.0 { __r } else { #zero }),
+                    quote!(if __r.re() < 0.0 { __r } else { #zero }),
+                )
+            };
+            let (fid, sid) = (format_ident!("__f{}", i), format_ident!("__sp{}", i));
+            code.extend(quote! {
+                let (#fid, #sid): (D, D) = {
+                    let __h: D = #hc;
+                    let __c: D = #damp;
+                    match mode.phase(#c) {
+                        #krate::__private::Phase::Forward => {
+                            let __dl: D = #dc - __h;
+                            let __s: D = #fwd;
+                            let __r: D = __s + __c;
+                            (#on_fwd, __s)
+                        }
+                        #krate::__private::Phase::Backward => {
+                            let __dl: D = #dc + __h;
+                            let __s: D = #fwd;
+                            let __r: D = __s + __c;
+                            (#on_bwd, __s)
+                        }
+                        _ => (#zero, #zero),
+                    }
+                };
+            });
+            let b = train.values[play.backlash].text.clone();
+            let text = format!(
+                "contact({}, {}, {b})",
+                spring.clone().unwrap_or_else(Sym::zero).text(),
+                damper.clone().unwrap_or_else(Sym::zero).text()
+            );
+            rate.push(rname);
+            force.push(Sym::inlined(format!("__f{i}"), Sym::Raw(text, TokenStream::new())));
+            continue;
+        }
         let fid = format_ident!("__f{}", i);
         let f = if let Some(law) = &e.law {
             let var = &law.var;
@@ -237,7 +309,7 @@ pub fn forces(train: &Train, v: &Variant) -> Forces {
 
 /// The generalized force on every speed state: inputs first, then elements in order, so a
 /// long chain costs time linear in its length.
-fn generalized_forces(train: &Train, v: &Variant, f: &Forces) -> Vec<Vec<(bool, Sym)>> {
+pub fn generalized_forces(train: &Train, v: &Variant, f: &Forces) -> Vec<Vec<(bool, Sym)>> {
     let mut torque: Vec<Vec<(bool, Sym)>> = vec![Vec::new(); v.states.len()];
     for t in &train.torques {
         for (s, k) in v.in_states(train, &[(t.body, Sym::one())]) {
@@ -256,11 +328,19 @@ fn generalized_forces(train: &Train, v: &Variant, f: &Forces) -> Vec<Vec<(bool, 
 /// freedom need (their generalized forces and accelerations), and the definitions of those
 /// generalized forces for the equations.
 pub fn derivatives(train: &Train, v: &Variant, f: &Forces) -> (TokenStream, Vec<Sym>, Vec<String>) {
+    derivatives_with(train, v, f, generalized_forces(train, v, f))
+}
+
+/// [`derivatives`] with the generalized force on each state given (a switching variant adds
+/// its clutches' torques).
+pub fn derivatives_with(
+    train: &Train,
+    v: &Variant,
+    f: &Forces,
+    forces: Vec<Vec<(bool, Sym)>>,
+) -> (TokenStream, Vec<Sym>, Vec<String>) {
     let krate = &train.krate;
-    let mut torque = generalized_forces(train, v, f)
-        .into_iter()
-        .map(Some)
-        .collect::<Vec<_>>();
+    let mut torque = forces.into_iter().map(Some).collect::<Vec<_>>();
     let mut code = TokenStream::new();
     let mut defs = Vec::new();
     let mut acc: Vec<Option<Sym>> = vec![None; v.states.len()];
@@ -431,20 +511,20 @@ pub fn energy_power(train: &Train, v: &Variant) -> (Sym, Sym, Sym) {
     let mut potential = Vec::new();
     let mut dissipated = Vec::new();
     for (i, e) in v.elements.iter().enumerate() {
-        if let (Some(k), Some(d)) = (e.stiffness, deflection_sym(v, i)) {
-            potential.push(Sym::mul(vec![train.value_sym(k), d.clone(), d]));
+        let Some(d) = deflection_sym(v, i) else {
+            continue_dissipation(train, e, i, &mut dissipated);
+            continue;
+        };
+        match (e.stiffness, e.play) {
+            (Some(k), None) => potential.push(Sym::mul(vec![train.value_sym(k), d.clone(), d])),
+            _ if e.is_spring() => {
+                // Twice the stored energy (the sum is halved): ∫ s(δ) dδ outside the gap.
+                let v = stored_energy(train, e, &d);
+                potential.push(Sym::mul2(Sym::Num(2.0), v));
+            }
+            _ => {}
         }
-        let rate = Sym::name(format!("__rate{i}"), "");
-        if let Some(c) = e.damping {
-            dissipated.push(Sym::mul(vec![
-                train.value_sym(c),
-                rate.clone(),
-                rate.clone(),
-            ]));
-        }
-        if e.kind == ElemKind::Friction {
-            dissipated.push(Sym::mul2(Sym::name(format!("__f{i}"), ""), rate));
-        }
+        continue_dissipation(train, e, i, &mut dissipated);
     }
     let energy = Sym::mul2(
         Sym::Num(0.5),
@@ -458,6 +538,83 @@ pub fn energy_power(train: &Train, v: &Variant) -> (Sym, Sym, Sym) {
             .collect(),
     );
     (energy, input, Sym::sum(dissipated))
+}
+
+/// The power element `i` dissipates: its damper's `c·ḋ²`, a friction law's `f·ḋ`, a
+/// backlash contact's `(f − s)·ḋ` (all of its force but the spring's).
+fn continue_dissipation(train: &Train, e: &crate::model::Element, i: usize, dissipated: &mut Vec<Sym>) {
+    let rate = Sym::name(format!("__rate{i}"), "");
+    if e.play.is_some() {
+        let f = Sym::sub(Sym::name(format!("__f{i}"), ""), Sym::name(format!("__sp{i}"), ""));
+        dissipated.push(Sym::mul2(f, rate));
+        return;
+    }
+    if let Some(c) = e.damping {
+        dissipated.push(Sym::mul(vec![
+            train.value_sym(c),
+            rate.clone(),
+            rate.clone(),
+        ]));
+    }
+    if e.kind == ElemKind::Friction {
+        dissipated.push(Sym::mul2(Sym::name(format!("__f{i}"), ""), rate));
+    }
+}
+
+/// Gauss–Legendre nodes and weights of 8 points on `[0, 1]` (exact for polynomials of
+/// degree 15).
+const GL8: [(f64, f64); 8] = [
+    (0.019_855_071_751_231_856, 0.050_614_268_145_188_13),
+    (0.101_666_761_293_186_63, 0.111_190_517_226_687_24),
+    (0.237_233_795_041_835_5, 0.156_853_322_938_943_64),
+    (0.408_282_678_752_175_1, 0.181_341_891_689_180_99),
+    (0.591_717_321_247_824_9, 0.181_341_891_689_180_99),
+    (0.762_766_204_958_164_5, 0.156_853_322_938_943_64),
+    (0.898_333_238_706_813_4, 0.111_190_517_226_687_24),
+    (0.980_144_928_248_768_1, 0.050_614_268_145_188_13),
+];
+
+/// The energy a spring stores at deflection `d`: `½k·δ²` or its energy law or, without
+/// one, its law integrated by 8-point Gauss–Legendre; `δ` is the deflection beyond the gap
+/// of a backlash (and zero inside it).
+fn stored_energy(train: &Train, e: &crate::model::Element, d: &Sym) -> Sym {
+    let at = |dl: TokenStream| -> TokenStream {
+        match (e.stiffness, &e.spring_law, &e.energy_law) {
+            (Some(k), _, _) => {
+                let k = train.value_sym(k).code();
+                quote!((#k * #dl * #dl * 0.5))
+            }
+            (None, _, Some(en)) => law_sym(en, &Sym::Raw(String::new(), dl)).code(),
+            (None, Some(law), None) => {
+                let s = law_sym(law, &Sym::Raw(String::new(), quote!((__dl * __t)))).code();
+                let nodes = GL8.iter().map(|(t, w)| quote!((#t, #w)));
+                quote!({
+                    let __dl: D = #dl;
+                    let mut __v: D = <D as ::core::convert::From<f64>>::from(0.0);
+                    for (__t, __w) in [#(#nodes),*] {
+                        __v += #s * __w;
+                    }
+                    __v * __dl
+                })
+            }
+            _ => quote!(<D as ::core::convert::From<f64>>::from(0.0)),
+        }
+    };
+    let dc = d.code();
+    let code = match e.play {
+        None => at(dc),
+        Some(play) => {
+            let h = Sym::mul2(Sym::Num(0.5), train.value_sym(play.backlash)).code();
+            let fwd = at(quote!((__d - __h)));
+            let bwd = at(quote!((__d + __h)));
+            quote!({
+                let __h: D = #h;
+                let __d: D = #dc;
+                if __d.re() > __h.re() { #fwd } else if __d.re() < -__h.re() { #bwd } else { <D as ::core::convert::From<f64>>::from(0.0) }
+            })
+        }
+    };
+    Sym::Raw(String::new(), code)
 }
 
 /// The speed states in state order, with (block, coordinate).

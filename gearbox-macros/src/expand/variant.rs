@@ -4,9 +4,10 @@ use proc_macro2::TokenStream;
 use quote::{format_ident, quote};
 
 use super::code::{self, Prelude, mass_name, speed_states};
+use super::switching::switching;
 use super::text::{definitions, state_meaning, state_name, state_unit};
 use super::{treatment_doc, variant_ident};
-use crate::derive::{SpringRole, Variant};
+use crate::derive::{ForceRef, OutputExpr, SpringRole, Variant};
 use crate::model::Train;
 use crate::sym::Sym;
 
@@ -34,7 +35,26 @@ fn structure(train: &Train, v: &Variant) -> TokenStream {
         }
     }
     let springs = v.elements.iter().enumerate().filter_map(|(i, e)| {
-        let k = train.value_sym(e.stiffness?).code();
+        let k = match (e.stiffness, &e.spring_law) {
+            (Some(k), _) => train.value_sym(k).code(),
+            (None, Some(law)) => {
+                // A law's tangent stiffness at zero deflection, exact by a dual number.
+                let body = crate::expr::generic(&law.body);
+                let var = law.var.clone()?;
+                let pbind = train.params.iter().enumerate().map(|(j, p)| {
+                    let n = &p.name;
+                    quote!(let #n: D = <D as ::core::convert::From<f64>>::from(p[#j]);)
+                });
+                quote!({
+                    type D = #krate::__private::Dual64;
+                    #(#pbind)*
+                    let #var: D = <D as ::core::convert::From<f64>>::from(0.0).derivative();
+                    let __s: D = #body;
+                    __s.eps
+                })
+            }
+            _ => return None,
+        };
         let state = match v.roles.get(i)? {
             Some(SpringRole::State(s)) => quote!(::core::option::Option::Some(#s)),
             Some(SpringRole::Dependent(_)) => quote!(::core::option::Option::None),
@@ -91,7 +111,11 @@ pub fn variant(train: &Train, v: &Variant) -> TokenStream {
     let (energy, p_in, p_diss) = code::energy_power(train, v);
     let (ecode, icode, dscode) = (energy.code(), p_in.code(), p_diss.code());
     let outputs = v.outputs.iter().enumerate().map(|(i, o)| {
-        let c = o.code();
+        let c = match o {
+            OutputExpr::Linear(s) => s.code(),
+            // An element's torque needs the inputs and the mode: see `output_in`.
+            OutputExpr::Torque { .. } => quote!(<D as ::core::convert::From<f64>>::from(f64::NAN)),
+        };
         quote!(#i => #c,)
     });
     let train_name = train.name.to_string();
@@ -119,8 +143,58 @@ pub fn variant(train: &Train, v: &Variant) -> TokenStream {
         .outputs
         .iter()
         .zip(&train.outputs)
-        .map(|(o, d)| format!("{} = {}", d.name, o.text()))
+        .map(|(o, d)| match o {
+            OutputExpr::Linear(s) => format!("{} = {}", d.name, s.text()),
+            OutputExpr::Torque { coef, of } => {
+                let name = match of {
+                    ForceRef::Element(i) => v.elements[*i].name.clone(),
+                    ForceRef::Switch(c) => train.switches[*c].name.clone(),
+                };
+                let t = Sym::mul2(coef.clone(), Sym::name("", format!("torque({name})")));
+                format!("{} = {}", d.name, t.text())
+            }
+        })
         .collect();
+    let all = quote!(#params #values #inputs #states #ratios #masses);
+    let switched = !v.switches.is_empty();
+    let power_body = if switched {
+        quote!(self.__switched(p, x, u, &self.__natural(p, x, u)).2)
+    } else {
+        quote!(#params #values #inputs #states #ratios #masses #fcode
+            #krate::__private::Power { input: #icode, dissipated: #dscode })
+    };
+    let (inherent, extra_items, rhs_body) = if !switched {
+        let torque_outputs = v.outputs.iter().any(|o| matches!(o, OutputExpr::Torque { .. }));
+        let named_inputs = train.inputs.iter().enumerate().map(|(i, inp)| {
+            let id = &inp.name;
+            quote!(let #id: D = u[#i];)
+        });
+        let outs = v.outputs.iter().enumerate().map(|(i, o)| {
+            let c = match o {
+                OutputExpr::Linear(s) => s.code(),
+                OutputExpr::Torque { coef, of: ForceRef::Element(e) } => {
+                    let k = coef.code();
+                    let id = quote::format_ident!("__f{}", e);
+                    quote!(#k * #id)
+                }
+                OutputExpr::Torque { .. } => quote!(<D as ::core::convert::From<f64>>::from(f64::NAN)),
+            };
+            quote!(#i => #c,)
+        });
+        let items = torque_outputs.then(|| quote! {
+            fn output_in<D: #krate::__private::DualNum<Primitive = f64> + ::core::marker::Copy>(&self, index: usize, p: &[D], x: &[D; #n], u: &[D], mode: &#krate::__private::SwitchMode) -> D {
+                #all #(#named_inputs)* #fcode
+                match index {
+                    #(#outs)*
+                    _ => <D as ::core::convert::From<f64>>::from(f64::NAN),
+                }
+            }
+        });
+        (TokenStream::new(), items.unwrap_or_default(), quote!(#all #fcode #acode [#(#dcode),*]))
+    } else {
+        let sw = switching(train, v, &ty, &f, &all);
+        (sw.inherent, sw.items, sw.rhs)
+    };
     let structure = structure(train, v);
     let doc = if v.doc.is_empty() {
         format!(
@@ -139,6 +213,8 @@ pub fn variant(train: &Train, v: &Variant) -> TokenStream {
         #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
         pub struct #ty;
 
+        #inherent
+
         #[allow(unused_variables, unused_parens, non_snake_case, clippy::all)]
         impl #krate::__private::Model<#n> for #ty {
             type Params = Params;
@@ -152,9 +228,10 @@ pub fn variant(train: &Train, v: &Variant) -> TokenStream {
 
             #[inline]
             fn rhs<D: #krate::__private::DualNum<Primitive = f64> + ::core::marker::Copy>(&self, p: &[D], x: &[D; #n], u: &[D]) -> [D; #n] {
-                #params #values #inputs #states #ratios #masses #fcode #acode
-                [#(#dcode),*]
+                #rhs_body
             }
+
+            #extra_items
 
             fn output<D: #krate::__private::DualNum<Primitive = f64> + ::core::marker::Copy>(&self, index: usize, p: &[D], x: &[D; #n]) -> D {
                 #params #values #states #ratios
@@ -170,8 +247,7 @@ pub fn variant(train: &Train, v: &Variant) -> TokenStream {
             }
 
             fn power<D: #krate::__private::DualNum<Primitive = f64> + ::core::marker::Copy>(&self, p: &[D], x: &[D; #n], u: &[D]) -> #krate::__private::Power<D> {
-                #params #values #inputs #states #ratios #masses #fcode
-                #krate::__private::Power { input: #icode, dissipated: #dscode }
+                #power_body
             }
 
             fn equations(&self) -> #krate::__private::Equations {

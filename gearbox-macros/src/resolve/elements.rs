@@ -1,16 +1,17 @@
 //! Force elements (shafts, dampers, friction laws) and elements with treatments (meshes,
 //! planetary sets, differentials), resolved into what each contributes to a variant.
 
-use std::collections::HashSet;
+use std::collections::{HashMap, HashSet};
 
-use syn::Ident;
+use syn::{Expr, Ident};
 
 use super::{Names, end, field_value, fields, value};
 use crate::ast::{self, Item, LinkKind, SetKind};
 use crate::ctxt::Ctxt;
 use crate::expr;
 use crate::model::{
-    Contribution, Direction, ElemKind, Element, Law, Need, Train, Treated, TreatedKind, Treatment,
+    Contribution, Direction, ElemKind, Element, Law, Need, Play, TreatedKind, Treated, Treatment,
+    Train, UserLaw,
 };
 use crate::sym::Sym;
 
@@ -78,17 +79,17 @@ fn link(
     let a = end(names, cx, &l.a, true, what);
     let b = end(names, cx, &l.b, true, what);
     let f = match l.kind {
-        LinkKind::Shaft => fields(cx, &l.fields.fields, &["stiffness", "damping"], what),
+        LinkKind::Shaft => fields(cx, &l.fields.fields, SPRING_KEYS, what),
         LinkKind::Damper => fields(cx, &l.fields.fields, &["damping"], what),
     };
-    let stiffness = match (l.kind, f.get("stiffness")) {
-        (LinkKind::Shaft, Some(e)) => Some(field_value(
+    let spring = match (l.kind, f.get("stiffness")) {
+        (LinkKind::Shaft, Some(_)) => Some(spring(
             train,
             names,
             cx,
-            e,
-            Need::Positive,
-            format!("stiffness of shaft `{name}`"),
+            &f,
+            &format!("shaft `{name}`"),
+            "rad",
         )),
         (LinkKind::Shaft, None) => {
             cx.error_at(l.fields.brace, format!("shaft `{name}` has no stiffness: write `{{ stiffness: k }}` (a shaft without a spring is a `damper`)"));
@@ -129,9 +130,10 @@ fn link(
         cx.error_spanned_by(&l.b, msg);
         return;
     }
-    if l.kind == LinkKind::Shaft && stiffness.is_none() {
+    if l.kind == LinkKind::Shaft && spring.is_none() {
         return;
     }
+    let spring = spring.unwrap_or_default();
     let mut w = Vec::new();
     if let Some(a) = a {
         w.push((a, Sym::one()));
@@ -153,9 +155,12 @@ fn link(
         name,
         kind,
         w,
-        stiffness,
+        stiffness: spring.stiffness,
+        spring_law: spring.law,
+        energy_law: spring.energy,
         damping,
         law: None,
+        play: spring.play,
         span: l.kw,
     });
 }
@@ -228,6 +233,9 @@ fn friction(
         kind: ElemKind::Friction,
         w,
         stiffness: None,
+        spring_law: None,
+        energy_law: None,
+        play: None,
         damping: None,
         law: Some(Law {
             var,
@@ -246,17 +254,19 @@ pub(super) fn add_term(w: &mut Vec<(usize, Sym)>, b: Option<usize>, coef: Sym) {
     }
 }
 
-/// The common treatments of a gear contact: `rigid`, `compliant { stiffness, damping }`,
-/// `slip { damping }`. Returns the name with the stiffness and damping values.
-#[allow(clippy::type_complexity)]
+/// A treatment of a gear contact: its name, its spring (compliant) and its damping.
+type ContactTreatment = (String, Option<SpringSpec>, Option<usize>);
+
+/// The common treatments of a gear contact: `rigid`, `compliant { stiffness, damping,
+/// backlash, … }`, `slip { damping }`.
 fn contact_treatments(
     train: &mut Train,
     names: &Names,
     cx: &Ctxt,
     list: &[ast::Treatment],
     name: &str,
-) -> Vec<(String, Option<usize>, Option<usize>)> {
-    let mut out: Vec<(String, Option<usize>, Option<usize>)> = Vec::new();
+) -> Vec<ContactTreatment> {
+    let mut out: Vec<ContactTreatment> = Vec::new();
     for t in list {
         let k = t.kind.to_string();
         if out.iter().any(|(n, _, _)| *n == k) {
@@ -272,7 +282,7 @@ fn contact_treatments(
             }
             "compliant" | "slip" => {
                 let allowed: &[&str] = if k == "compliant" {
-                    &["stiffness", "damping"]
+                    SPRING_KEYS
                 } else {
                     &["damping"]
                 };
@@ -290,23 +300,21 @@ fn contact_treatments(
                 };
                 let f = fields(cx, &fl.fields, allowed, &what);
                 let stiff = if k == "compliant" {
-                    match f.get("stiffness") {
-                        Some(e) => Some(field_value(
-                            train,
-                            names,
-                            cx,
-                            e,
-                            Need::Positive,
-                            format!("contact stiffness of mesh `{name}`"),
-                        )),
-                        None => {
-                            cx.error_at(
-                                fl.brace,
-                                format!("compliant mesh `{name}` has no `stiffness`"),
-                            );
-                            continue;
-                        }
+                    if !f.contains_key("stiffness") {
+                        cx.error_at(
+                            fl.brace,
+                            format!("compliant mesh `{name}` has no `stiffness`"),
+                        );
+                        continue;
                     }
+                    Some(spring(
+                        train,
+                        names,
+                        cx,
+                        &f,
+                        &format!("mesh `{name}`"),
+                        "m",
+                    ))
                 } else {
                     None
                 };
@@ -320,7 +328,10 @@ fn contact_treatments(
                         format!("contact damping of mesh `{name}`"),
                     )),
                     None if k == "slip" => {
-                        cx.error_at(fl.brace, format!("slipping mesh `{name}` has no `damping`"));
+                        cx.error_at(
+                            fl.brace,
+                            format!("slipping mesh `{name}` has no `damping`"),
+                        );
                         continue;
                     }
                     None => None,
@@ -333,6 +344,114 @@ fn contact_treatments(
             }
         };
         out.push((k, stiff, damp));
+    }
+    out
+}
+
+/// The properties of a spring: a shaft's, or a compliant mesh's contact.
+const SPRING_KEYS: &[&str] = &["stiffness", "damping", "backlash", "contact", "energy"];
+
+/// What a spring declares: a linear stiffness or a law of the deflection (with its energy),
+/// and its play.
+#[derive(Clone, Default)]
+pub(super) struct SpringSpec {
+    pub stiffness: Option<usize>,
+    pub law: Option<UserLaw>,
+    pub energy: Option<UserLaw>,
+    pub play: Option<Play>,
+}
+
+/// The spring of `what` (`shaft `s``, `mesh `m``) from its properties; `unit` is its
+/// deflection's (`rad` or `m`).
+pub(super) fn spring(
+    train: &mut Train,
+    names: &Names,
+    cx: &Ctxt,
+    f: &HashMap<String, &ast::Field>,
+    what: &str,
+    unit: &str,
+) -> SpringSpec {
+    let mut out = SpringSpec::default();
+    let law_of = |e: &Expr, role: &str| -> Option<UserLaw> {
+        let Expr::Closure(c) = e else { return None };
+        let var = match c.inputs.iter().collect::<Vec<_>>().as_slice() {
+            [syn::Pat::Ident(p)] if p.by_ref.is_none() && p.subpat.is_none() => p.ident.clone(),
+            _ => {
+                cx.error_spanned_by(
+                    &c.inputs,
+                    format!("the {role} law takes one argument, the deflection: `|d| k * d + k3 * d.powi(3)`"),
+                );
+                return None;
+            }
+        };
+        let mut known: HashSet<String> = names.params.keys().cloned().collect();
+        known.insert(var.to_string());
+        expr::check_idents(
+            cx,
+            &c.body,
+            &known,
+            &format!("{role} law of {what}"),
+            &format!("the law may use its argument `{var}` and the {}", names.param_hint()),
+        );
+        Some(UserLaw {
+            var: Some(var),
+            body: (*c.body).clone(),
+        })
+    };
+    if let Some(e) = f.get("stiffness") {
+        if matches!(e.value, Expr::Closure(_)) {
+            out.law = law_of(&e.value, "stiffness");
+        } else {
+            out.stiffness = Some(field_value(
+                train,
+                names,
+                cx,
+                e,
+                Need::Positive,
+                format!("stiffness of {what}"),
+            ));
+        }
+    }
+    if let Some(e) = f.get("energy") {
+        if out.law.is_none() {
+            cx.error_spanned_by(
+                &e.key,
+                format!("`energy` belongs to a spring whose stiffness is a law `|d| …`; a linear spring's energy is ½·k·d²"),
+            );
+        } else if matches!(e.value, Expr::Closure(_)) {
+            out.energy = law_of(&e.value, "energy");
+        } else {
+            cx.error_spanned_by(&e.value, "the energy is a law of the deflection: `energy: |d| 0.5 * k * d * d`");
+        }
+    }
+    if let Some(e) = f.get("backlash") {
+        let b = field_value(
+            train,
+            names,
+            cx,
+            e,
+            Need::NonNegative,
+            format!("backlash (total play, {unit}) of {what}"),
+        );
+        out.play = Some(Play {
+            backlash: b,
+            limited: false,
+        });
+    }
+    if let Some(e) = f.get("contact") {
+        let mode = match &e.value {
+            Expr::Path(p) => p.path.get_ident().map(|i| i.to_string()),
+            _ => None,
+        };
+        match (mode.as_deref(), out.play.as_mut()) {
+            (Some("clipped"), Some(_)) => {}
+            (Some("limited"), Some(p)) => p.limited = true,
+            (_, None) => cx.error_spanned_by(&e.key, "`contact` describes a backlash: give `backlash: b` too"),
+            _ => cx.error_spanned_by(
+                &e.value,
+                "`contact` is `clipped` (the contact force never pulls: spring plus damper, clipped at zero) or `limited` (the damping torque limited by the spring torque, continuous at contact)",
+            ),
+        }
     }
     out
 }
@@ -425,7 +544,8 @@ fn mesh(train: &mut Train, names: &Names, cx: &Ctxt, claims: &mut Claims, m: &as
     });
     let treatments = treatments
         .into_iter()
-        .map(|(tname, stiffness, damping)| {
+        .map(|(tname, spring, damping)| {
+            let spring = spring.unwrap_or_default();
             let contribution = if tname == "rigid" {
                 Contribution {
                     rows: vec![w.clone()],
@@ -441,9 +561,12 @@ fn mesh(train: &mut Train, names: &Names, cx: &Ctxt, claims: &mut Claims, m: &as
                             ElemKind::SlipMesh
                         },
                         w: w.clone(),
-                        stiffness,
+                        stiffness: spring.stiffness,
+                        spring_law: spring.law,
+                        energy_law: spring.energy,
                         damping,
                         law: None,
+                        play: spring.play,
                         span: m.kw,
                     }],
                     ..Default::default()

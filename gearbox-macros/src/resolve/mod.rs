@@ -9,6 +9,7 @@
 mod elements;
 mod outputs;
 mod sets;
+mod switches;
 
 use std::cell::RefCell;
 use std::collections::{HashMap, HashSet};
@@ -78,6 +79,7 @@ pub fn resolve(input: &ast::Input, cx: &Ctxt) -> Train {
         elements: Vec::new(),
         treated: Vec::new(),
         torques: Vec::new(),
+        switches: Vec::new(),
         outputs: Vec::new(),
         decls: Vec::new(),
         directions: Vec::new(),
@@ -93,6 +95,7 @@ pub fn resolve(input: &ast::Input, cx: &Ctxt) -> Train {
     params(&mut train, &mut names, cx);
     bodies(&mut train, &mut names, cx);
     elements::resolve(&mut train, &mut names, cx);
+    switches::resolve(&mut train, &names, cx);
     torques(&mut train, &names, cx);
     outputs::resolve(&mut train, &names, cx);
     variant_decls(&mut train, t, cx);
@@ -441,8 +444,10 @@ fn torques(train: &mut Train, names: &Names, cx: &Ctxt) {
             ),
         );
     }
+    let in_laws = switches::inputs_in_laws(train);
     for (i, inp) in train.inputs.iter().enumerate() {
         if any
+            && !in_laws.contains(&inp.name.to_string())
             && !train.torques.iter().any(|t| t.input == i)
             && !names
                 .train

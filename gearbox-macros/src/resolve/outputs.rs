@@ -25,6 +25,16 @@ pub(super) fn resolve(train: &mut Train, names: &Names, cx: &Ctxt) {
             if !ok {
                 continue;
             }
+            if terms.len() > 1
+                && let Some((_, Target::Torque(n, span))) =
+                    terms.iter().find(|(_, t)| matches!(t, Target::Torque(..)))
+            {
+                cx.error_at(
+                    *span,
+                    format!("an output with `torque({n})` is that torque alone, times a constant: it is not a combination of the states"),
+                );
+                continue;
+            }
             let unit = output_unit(train, &terms);
             train.outputs.push(Output {
                 name: o.name.clone(),
@@ -53,6 +63,17 @@ fn output_unit(train: &Train, terms: &[(Sym, Target)]) -> String {
                     .iter()
                     .find(|d| d.name == *name)
                     .map_or("rad", |d| d.unit),
+                Target::Torque(name, _) => {
+                    if train
+                        .directions
+                        .iter()
+                        .any(|d| d.name == *name && d.unit == "m")
+                    {
+                        "N"
+                    } else {
+                        "N·m"
+                    }
+                }
             }
         })
         .collect();
@@ -68,7 +89,7 @@ fn has_call(e: &Expr) -> bool {
     impl<'a> syn::visit::Visit<'a> for Find {
         fn visit_expr_call(&mut self, c: &'a syn::ExprCall) {
             if let Expr::Path(p) = &*c.func
-                && ["angle", "speed", "deflection"]
+                && ["angle", "speed", "deflection", "torque"]
                     .iter()
                     .any(|k| p.path.is_ident(k))
             {
@@ -82,7 +103,7 @@ fn has_call(e: &Expr) -> bool {
     f.0
 }
 
-const OUTPUT_HELP: &str = "an output is a linear combination of `angle(BODY)`, `speed(BODY)` and `deflection(ELEMENT)` with constant coefficients";
+const OUTPUT_HELP: &str = "an output is a linear combination of `angle(BODY)`, `speed(BODY)` and `deflection(ELEMENT)` with constant coefficients, or `torque(ELEMENT)`";
 
 /// Decompose an output expression into coefficient × target terms.
 fn linear_terms(
@@ -167,7 +188,11 @@ fn linear_terms(
                     out.push((coef, Target::Deflection(id.to_string(), id.span())));
                     true
                 }
-                ("angle" | "speed" | "deflection", None) => {
+                ("torque", Some(id)) => {
+                    out.push((coef, Target::Torque(id.to_string(), id.span())));
+                    true
+                }
+                ("angle" | "speed" | "deflection" | "torque", None) => {
                     cx.error_spanned_by(&c.args, format!("`{func}` takes one name"));
                     false
                 }

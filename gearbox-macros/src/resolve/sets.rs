@@ -375,8 +375,11 @@ pub(super) fn planetary(
                             kind: ElemKind::CompliantMesh,
                             w,
                             stiffness: Some(kk),
+                            spring_law: None,
+                            energy_law: None,
                             damping: cc,
                             law: None,
+                            play: None,
                             span: s.kw,
                         });
                     }

@@ -1,0 +1,177 @@
+//! The accelerations of a mode with stuck elements: `M a = F − Wᵀλ` with `W a = 0` for the
+//! rows of the stuck elements (DESIGN §9.3), generic over the dual type so that the
+//! Jacobian of a mode is exact.
+//!
+//! By the Schur complement (the "Delassus" matrix of contact mechanics; Pfeiffer & Glocker,
+//! *Multibody Dynamics with Unilateral Contacts*, 1996, ch. 5): with `a₀ = M⁻¹F` and
+//! `Y = M⁻¹Wᵀ`, the multipliers solve `(W Y) λ = W a₀` and `a = a₀ − Y λ`. `M` is symmetric
+//! positive definite (Gaussian elimination without pivoting); `W Y` is solved with partial
+//! pivoting, and a row that is a combination of the others (two clutches that close a loop
+//! once both are stuck) gets no multiplier of its own: its share of the torque is carried
+//! by the rows it depends on.
+
+use num_dual::DualNum;
+
+/// Relative size of a pivot of `W M⁻¹ Wᵀ` below which its row counts as dependent.
+const DEPENDENT: f64 = 1e-12;
+
+/// Factor `m` in place (`m = L U`, no pivoting, `L` unit lower) for repeated solves.
+fn factor<D: DualNum<Primitive = f64> + Copy, const S: usize>(m: &mut [[D; S]; S]) {
+    for c in 0..S {
+        let pivot = m[c][c];
+        let row_c = m[c];
+        for r in c + 1..S {
+            let l = m[r][c] / pivot;
+            m[r][c] = l;
+            for (x, &v) in m[r].iter_mut().zip(&row_c).skip(c + 1) {
+                *x -= l * v;
+            }
+        }
+    }
+}
+
+/// Solve with a factored matrix.
+fn solve<D: DualNum<Primitive = f64> + Copy, const S: usize>(lu: &[[D; S]; S], b: [D; S]) -> [D; S] {
+    let mut y = b;
+    for r in 0..S {
+        for c in 0..r {
+            let v = lu[r][c] * y[c];
+            y[r] -= v;
+        }
+    }
+    for r in (0..S).rev() {
+        for c in r + 1..S {
+            let v = lu[r][c] * y[c];
+            y[r] -= v;
+        }
+        y[r] = y[r] / lu[r][r];
+    }
+    y
+}
+
+fn dot<D: DualNum<Primitive = f64> + Copy, const S: usize>(a: &[D; S], b: &[D; S]) -> D {
+    let mut s = D::from(0.0);
+    for (x, y) in a.iter().zip(b) {
+        s += *x * *y;
+    }
+    s
+}
+
+/// Accelerations `a` and multipliers `λ` (zero for inactive rows) of
+/// `M a = F − Wᵀλ`, `W a = 0` over the active rows of `w`.
+pub fn constrained<D: DualNum<Primitive = f64> + Copy, const S: usize, const C: usize>(
+    mass: [[D; S]; S],
+    force: [D; S],
+    w: [[D; S]; C],
+    active: [bool; C],
+) -> ([D; S], [D; C]) {
+    let mut lu = mass;
+    factor(&mut lu);
+    let a0 = solve(&lu, force);
+    let zero = D::from(0.0);
+    let mut y = [[zero; S]; C];
+    for c in 0..C {
+        if active[c] {
+            y[c] = solve(&lu, w[c]);
+        }
+    }
+    // The Delassus system over the active rows, with partial pivoting.
+    let idx: Vec<usize> = (0..C).filter(|&c| active[c]).collect();
+    let m = idx.len();
+    let mut d: Vec<Vec<D>> = idx
+        .iter()
+        .map(|&i| idx.iter().map(|&j| dot(&w[i], &y[j])).collect())
+        .collect();
+    let mut r: Vec<D> = idx.iter().map(|&i| dot(&w[i], &a0)).collect();
+    let scale = (0..m).fold(0.0f64, |s, i| s.max(d[i][i].re().abs()));
+    // Row-echelon form: the pivot row of each column, or none for a dependent column.
+    let mut pivot_of: Vec<Option<usize>> = vec![None; m];
+    let mut used = vec![false; m];
+    for col in 0..m {
+        let best = (0..m)
+            .filter(|&i| !used[i])
+            .max_by(|&a, &b| d[a][col].re().abs().total_cmp(&d[b][col].re().abs()));
+        let Some(p) = best else { break };
+        if d[p][col].re().abs() <= DEPENDENT * scale.max(f64::MIN_POSITIVE) {
+            continue;
+        }
+        used[p] = true;
+        pivot_of[col] = Some(p);
+        for i in 0..m {
+            if used[i] {
+                continue;
+            }
+            let f = d[i][col] / d[p][col];
+            for k in col..m {
+                let v = d[p][k];
+                d[i][k] -= f * v;
+            }
+            let rv = r[p];
+            r[i] -= f * rv;
+        }
+    }
+    // Back substitution (a dependent column's multiplier is zero).
+    let mut lam_active = vec![zero; m];
+    for col in (0..m).rev() {
+        let Some(p) = pivot_of[col] else { continue };
+        let mut s = r[p];
+        for k in col + 1..m {
+            s -= d[p][k] * lam_active[k];
+        }
+        lam_active[col] = s / d[p][col];
+    }
+    let mut lam = [zero; C];
+    let mut a = a0;
+    for (k, &c) in idx.iter().enumerate() {
+        lam[c] = lam_active[k];
+        for (ai, yi) in a.iter_mut().zip(&y[c]) {
+            *ai -= *yi * lam_active[k];
+        }
+    }
+    (a, lam)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_stuck_clutch_joins_two_inertias() {
+        // J1 a1 = T − λ, J2 a2 = −L + λ, a1 = a2 (w = e1 − e2): a = (T − L)/(J1 + J2),
+        // λ = (J2 T + J1 L)/(J1 + J2).
+        let (j1, j2, t, l) = (0.25f64, 1.2f64, 40.0f64, 15.0f64);
+        let (a, lam) = constrained(
+            [[j1, 0.0], [0.0, j2]],
+            [t, -l],
+            [[1.0, -1.0]],
+            [true],
+        );
+        let acc = (t - l) / (j1 + j2);
+        assert!((a[0] - acc).abs() < 1e-14 && (a[1] - acc).abs() < 1e-14);
+        assert!((lam[0] - (j2 * t + j1 * l) / (j1 + j2)).abs() < 1e-13);
+        // Inactive: the free accelerations.
+        let (a, lam) = constrained([[j1, 0.0], [0.0, j2]], [t, -l], [[1.0, -1.0]], [false]);
+        assert_eq!((a[0], a[1], lam[0]), (t / j1, -l / j2, 0.0));
+    }
+
+    #[test]
+    fn two_coupled_and_a_redundant_constraint() {
+        // Three unit inertias in a row, both clutches stuck: all move as one.
+        let m = [[1.0f64, 0.0, 0.0], [0.0, 2.0, 0.0], [0.0, 0.0, 3.0]];
+        let f = [6.0, 0.0, 0.0];
+        let w = [[1.0, -1.0, 0.0], [0.0, 1.0, -1.0], [1.0, 0.0, -1.0]];
+        let (a, lam) = constrained(m, f, w, [true, true, false]);
+        for ai in a {
+            assert!((ai - 1.0).abs() < 1e-14, "{a:?}");
+        }
+        // λ1 passes what J2 and J3 need (5), λ2 what J3 needs (3).
+        assert!((lam[0] - 5.0).abs() < 1e-13 && (lam[1] - 3.0).abs() < 1e-13, "{lam:?}");
+        // The third row is their sum: with all three active the motion is the same.
+        let (a, lam) = constrained(m, f, w, [true, true, true]);
+        for ai in a {
+            assert!((ai - 1.0).abs() < 1e-13, "{a:?}");
+        }
+        // The torques still transmit 5 across the first gap and 3 across the second.
+        assert!((lam[0] + lam[2] - 5.0).abs() < 1e-12 && (lam[1] + lam[2] - 3.0).abs() < 1e-12);
+    }
+}

@@ -1,0 +1,598 @@
+//! Simulation with input signals and switching elements (DESIGN §9.4–9.5): the run is cut
+//! into segments at the signals' breakpoints (a step's jump, a table's kink) and at events
+//! (a guard of the current mode changing sign), each integrated by one of the three solvers
+//! in one mode; between segments the mode is decided again ([`complementarity`]).
+//!
+//! **Events.** After each accepted step the guards of the mode ([`complementarity::guards`])
+//! are evaluated on the step's continuous extension at its start, at
+//! [`SimOptions::guard_points`] interior points and at its end (a guard that crosses twice
+//! inside a step is seen at an interior point); a sign change is located by the Illinois
+//! method ([`illinois`]) to [`SimOptions::event_tol`] relative in time, the step is cut there,
+//! the mode switched, and the solver restarted from that state. Speeds and deflections are
+//! continuous across a switch; only the mode changes.
+//!
+//! [`complementarity`]: mod@crate::complementarity
+//! [`illinois`]: crate::illinois::illinois
+
+use nalgebra::{SMatrix, SVector};
+use thiserror::Error;
+
+use crate::complementarity::{self, Exit, ModeError, ModeOptions};
+use crate::model::{Model, Phase, SwitchKind, SwitchMode, SwitchValues};
+use crate::signal::Signal;
+use crate::solver::{DenseOutput, DenseStep, Solution, SolveError, StepControl, StepObserver, Stats};
+use crate::{Dopri5Options, OdeSystem, Ode45Options, RodasOptions, derivatives};
+
+/// The most inputs a model may have in a simulation (they are held on the stack).
+pub const MAX_INPUTS: usize = 16;
+
+/// A model with parameters, input signals and a mode of its switching elements, as an
+/// [`OdeSystem`]: the exact dual-number Jacobian in that mode, and the exact `∂f/∂t =
+/// (∂f/∂u)·u̇(t)` from the signals' derivatives (for the Rosenbrock solver).
+pub struct SignalPlant<'a, M> {
+    /// The model variant.
+    pub model: &'a M,
+    /// Parameter values in declaration order.
+    pub p: &'a [f64],
+    /// One signal per input.
+    pub inputs: &'a [Signal],
+    /// The mode the equations are taken in.
+    pub mode: SwitchMode,
+}
+
+impl<M> SignalPlant<'_, M> {
+    /// The input values at `t`.
+    #[inline]
+    pub fn u(&self, t: f64) -> ([f64; MAX_INPUTS], usize) {
+        let mut u = [0.0; MAX_INPUTS];
+        let n = self.inputs.len().min(MAX_INPUTS);
+        for (k, s) in self.inputs.iter().take(n).enumerate() {
+            u[k] = s.value(t);
+        }
+        (u, n)
+    }
+}
+
+impl<M: Model<N>, const N: usize> OdeSystem<N> for SignalPlant<'_, M> {
+    #[inline]
+    fn rhs(&self, t: f64, x: &SVector<f64, N>) -> SVector<f64, N> {
+        let (u, n) = self.u(t);
+        SVector::from(self.model.rhs_in(self.p, &x.data.0[0], &u[..n], &self.mode))
+    }
+    fn jacobian(&self, t: f64, x: &SVector<f64, N>) -> SMatrix<f64, N, N> {
+        let (u, n) = self.u(t);
+        derivatives::jacobian_x_in(self.model, self.p, x, &u[..n], Some(&self.mode)).1
+    }
+    fn time_derivative(&self, t: f64, x: &SVector<f64, N>) -> Option<SVector<f64, N>> {
+        if self.inputs.iter().all(Signal::is_constant) {
+            return Some(SVector::zeros());
+        }
+        let (u, n) = self.u(t);
+        let b = derivatives::jacobian_u_in(self.model, self.p, x, &u[..n], Some(&self.mode));
+        let mut ft = SVector::<f64, N>::zeros();
+        for (k, s) in self.inputs.iter().take(n).enumerate() {
+            let rate = s.derivative(t);
+            if rate != 0.0 {
+                for i in 0..N {
+                    ft[i] += b[(i, k)] * rate;
+                }
+            }
+        }
+        Some(ft)
+    }
+}
+
+/// Which solver integrates the segments, with its options.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Method {
+    /// MATLAB's ode45 (each segment a fresh run, as a MATLAB event loop restarts ode45).
+    Ode45(Ode45Options),
+    /// Dormand–Prince with Hairer's step control.
+    Dopri5(Dopri5Options),
+    /// Rodas4 with the exact Jacobian (stiff).
+    Rodas(RodasOptions),
+}
+
+/// Options of [`simulate`].
+#[derive(Clone, Debug, PartialEq)]
+pub struct SimOptions {
+    /// The solver. Default: `Dopri5` with its defaults (rtol 1e-6, atol 1e-9).
+    pub method: Method,
+    /// The mode decision. Default [`ModeOptions::default`].
+    pub modes: ModeOptions,
+    /// Events are located to `event_tol·max(|t|, 1)` in time. Default `1e-12`.
+    pub event_tol: f64,
+    /// Interior points of each step at which the guards are also evaluated. Default `3`.
+    pub guard_points: usize,
+    /// Most events (and breakpoints) in a run; more is a chattering model. Default `100_000`.
+    pub max_events: usize,
+}
+
+impl Default for SimOptions {
+    fn default() -> Self {
+        SimOptions {
+            method: Method::Dopri5(Dopri5Options::default()),
+            modes: ModeOptions::default(),
+            event_tol: 1e-12,
+            guard_points: 3,
+            max_events: 100_000,
+        }
+    }
+}
+
+/// What happened at an event.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum EventKind {
+    /// A sliding element's slip reached zero and it stuck (a clutch or freewheel locked).
+    Lock,
+    /// A stuck element's torque reached its capacity and it started to slide.
+    Breakaway,
+    /// The slip reversed through zero without sticking.
+    Reverse,
+    /// A clutch got capacity (its pressure rose above zero).
+    Engage,
+    /// A clutch lost all capacity.
+    Disengage,
+    /// A backlash closed its gap.
+    Contact,
+    /// A backlash opened its gap.
+    Release,
+    /// The power flow through a lossy mesh reversed.
+    PowerReversal,
+}
+
+impl EventKind {
+    /// The name used in JSON and listings.
+    pub fn name(self) -> &'static str {
+        match self {
+            EventKind::Lock => "lock",
+            EventKind::Breakaway => "breakaway",
+            EventKind::Reverse => "reverse",
+            EventKind::Engage => "engage",
+            EventKind::Disengage => "disengage",
+            EventKind::Contact => "contact",
+            EventKind::Release => "release",
+            EventKind::PowerReversal => "power_reversal",
+        }
+    }
+
+    /// The kind of a phase change of an element of `kind`.
+    pub fn of(kind: SwitchKind, from: Phase, to: Phase) -> EventKind {
+        use Phase::*;
+        match (kind, from, to) {
+            (SwitchKind::Backlash, Free, _) => EventKind::Contact,
+            (SwitchKind::Backlash, _, Free) => EventKind::Release,
+            (_, Free, _) => EventKind::Engage,
+            (_, _, Free) => EventKind::Disengage,
+            (_, Forward | Backward, Stuck) => EventKind::Lock,
+            (_, Stuck, _) => EventKind::Breakaway,
+            (SwitchKind::Lossy, a, b) if a == b => EventKind::PowerReversal,
+            _ => EventKind::Reverse,
+        }
+    }
+}
+
+/// A change of one element's phase.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Event {
+    /// When.
+    pub t: f64,
+    /// The element (index into [`Model::SWITCHES`]).
+    pub element: usize,
+    /// Its name.
+    pub name: &'static str,
+    /// What happened.
+    pub kind: EventKind,
+    /// Phase before.
+    pub from: Phase,
+    /// Phase after.
+    pub to: Phase,
+}
+
+/// One stretch of a run in one mode.
+#[derive(Clone, Debug)]
+pub struct Segment<const N: usize> {
+    /// Start and end time.
+    pub t0: f64,
+    /// End time.
+    pub t1: f64,
+    /// The mode.
+    pub mode: SwitchMode,
+    /// The solver's continuous extension over the segment.
+    pub dense: DenseOutput<N>,
+}
+
+/// A simulated run.
+#[derive(Clone, Debug)]
+pub struct Trajectory<const N: usize> {
+    /// Output times: the solver's points of every segment; a time repeats at an event or a
+    /// breakpoint (the state before and after the switch, which is the same state).
+    pub t: Vec<f64>,
+    /// States at the output times.
+    pub x: Vec<SVector<f64, N>>,
+    /// The segment (index into [`segments`](Self::segments)) of each output point.
+    pub segment: Vec<usize>,
+    /// The segments, in order.
+    pub segments: Vec<Segment<N>>,
+    /// Every change of phase, in order.
+    pub events: Vec<Event>,
+    /// Work over all segments (`points` is `t.len()`).
+    pub stats: Stats,
+}
+
+impl<const N: usize> Trajectory<N> {
+    /// The mode at output point `i`.
+    pub fn mode_at(&self, i: usize) -> SwitchMode {
+        self.segments[self.segment[i]].mode
+    }
+
+    /// The state and mode at time `t` from the continuous extension (the later segment at a
+    /// switch), or `None` outside the run.
+    pub fn sample(&self, t: f64) -> Option<(SVector<f64, N>, SwitchMode)> {
+        let seg = self
+            .segments
+            .iter()
+            .rev()
+            .find(|s| s.t0 <= t && t <= s.t1)
+            .or_else(|| self.segments.iter().find(|s| s.t0 <= t && t <= s.t1))?;
+        Some((seg.dense.eval(t)?, seg.mode))
+    }
+
+    /// `∫ x_i dt` from the start to every output time (an angle from its speed, where the
+    /// train keeps no absolute angle), by 5-point Gauss–Legendre on every step's
+    /// interpolant: exact for the solvers' polynomials of degree ≤ 9.
+    pub fn integral(&self, i: usize) -> Vec<f64> {
+        const GX: [f64; 5] = [
+            -0.906_179_845_938_664,
+            -0.538_469_310_105_683,
+            0.0,
+            0.538_469_310_105_683,
+            0.906_179_845_938_664,
+        ];
+        const GW: [f64; 5] = [
+            0.236_926_885_056_189,
+            0.478_628_670_499_366,
+            0.568_888_888_888_889,
+            0.478_628_670_499_366,
+            0.236_926_885_056_189,
+        ];
+        let quad = |s: &DenseStep<N>, a: f64, b: f64| -> f64 {
+            let (m, r) = (0.5 * (a + b), 0.5 * (b - a));
+            GX.iter()
+                .zip(GW)
+                .map(|(x, w)| w * s.eval_component(i, m + r * x))
+                .sum::<f64>()
+                * r
+        };
+        // Cumulative integral at every step end, per segment.
+        let mut out = Vec::with_capacity(self.t.len());
+        let mut base = 0.0;
+        let mut seg_start: Vec<f64> = Vec::new();
+        for seg in &self.segments {
+            seg_start.push(base);
+            for s in seg.dense.steps() {
+                base += quad(s, s.t0(), s.t1());
+            }
+        }
+        for (k, &t) in self.t.iter().enumerate() {
+            let si = self.segment[k];
+            let seg = &self.segments[si];
+            let mut acc = seg_start[si];
+            for s in seg.dense.steps() {
+                if s.t1() <= t {
+                    acc += quad(s, s.t0(), s.t1());
+                } else {
+                    if s.t0() < t {
+                        acc += quad(s, s.t0(), t);
+                    }
+                    break;
+                }
+            }
+            out.push(acc);
+        }
+        out
+    }
+}
+
+/// Why a simulation failed.
+#[derive(Clone, Debug, Error, PartialEq)]
+pub enum SimError {
+    /// A solver failed in a segment.
+    #[error("{0}")]
+    Solve(#[from] SolveError),
+    /// No consistent mode.
+    #[error("{0}")]
+    Mode(#[from] ModeError),
+    /// Too many events.
+    #[error(
+        "more than {max} events before t = {t:e}: the model chatters or the events are too many for max_events"
+    )]
+    TooManyEvents {
+        /// The limit.
+        max: usize,
+        /// Time reached.
+        t: f64,
+    },
+    /// An argument is unusable.
+    #[error("invalid input: {what}")]
+    InvalidInput {
+        /// What is wrong.
+        what: String,
+    },
+}
+
+/// Watches a segment's steps for a guard changing sign.
+struct Guards<'a, M: Model<N>, const N: usize> {
+    plant: &'a SignalPlant<'a, M>,
+    points: usize,
+    tol: f64,
+    fired: Option<(f64, Exit)>,
+    values: Vec<SwitchValues>,
+}
+
+impl<M: Model<N>, const N: usize> Guards<'_, M, N> {
+    /// Every guard value at `t` on the step's interpolant.
+    fn at(&mut self, step: &DenseStep<N>, t: f64) -> Vec<f64> {
+        let x = if t == step.t1() {
+            step.eval(t)
+        } else {
+            step.eval(t)
+        };
+        let (u, n) = self.plant.u(t);
+        self.plant.model.switch_values(
+            self.plant.p,
+            &x.data.0[0],
+            &u[..n],
+            &self.plant.mode,
+            &mut self.values,
+        );
+        let mut g = Vec::with_capacity(2 * self.values.len());
+        for (i, v) in self.values.iter().enumerate() {
+            let [a, b] = complementarity::guards(M::SWITCHES[i].kind, self.plant.mode.phase(i), v);
+            g.push(a);
+            g.push(b);
+        }
+        g
+    }
+}
+
+impl<M: Model<N>, const N: usize> StepObserver<N> for Guards<'_, M, N> {
+    fn accepted(&mut self, step: &DenseStep<N>) -> StepControl {
+        if M::SWITCHES.is_empty() {
+            return StepControl::Continue;
+        }
+        let (t0, t1) = (step.t0(), step.t1());
+        let mut prev_t = t0;
+        let mut prev = self.at(step, t0);
+        let k = self.points + 1;
+        for j in 1..=k {
+            let t = if j == k {
+                t1
+            } else {
+                t0 + (t1 - t0) * (j as f64 / k as f64)
+            };
+            let g = self.at(step, t);
+            // The earliest crossing among the guards that go from ≥ 0 to < 0 here.
+            let mut best: Option<(f64, usize)> = None;
+            for (slot, (&a, &b)) in prev.iter().zip(&g).enumerate() {
+                if !(a >= 0.0 && b < 0.0) {
+                    continue;
+                }
+                let tol = self.tol * t.abs().max(1.0);
+                let mut gi = |s: f64| self.at(step, s)[slot];
+                let ts = crate::illinois::illinois(&mut gi, prev_t, a, t, b, tol, 200);
+                if best.is_none_or(|(tb, _)| ts < tb) {
+                    best = Some((ts, slot));
+                }
+            }
+            if let Some((ts, slot)) = best {
+                self.fired = Some((
+                    ts,
+                    Exit {
+                        element: slot / 2,
+                        slot: slot % 2,
+                    },
+                ));
+                return StepControl::Stop { t: ts };
+            }
+            prev = g;
+            prev_t = t;
+        }
+        StepControl::Continue
+    }
+}
+
+/// Integrate `model` from `x0` at `t0` to `tf` with one signal per input.
+///
+/// # Errors
+/// [`SimError::InvalidInput`] for a wrong number of signals or a bad span,
+/// [`SimError::Solve`] when a segment's solver fails, [`SimError::Mode`] when no phase
+/// combination is consistent, [`SimError::TooManyEvents`] past
+/// [`SimOptions::max_events`].
+pub fn simulate<M: Model<N>, const N: usize>(
+    model: &M,
+    p: &[f64],
+    inputs: &[Signal],
+    t0: f64,
+    tf: f64,
+    x0: SVector<f64, N>,
+    opts: &SimOptions,
+) -> Result<Trajectory<N>, SimError> {
+    if inputs.len() != M::INPUTS.len() || inputs.len() > MAX_INPUTS {
+        return Err(SimError::InvalidInput {
+            what: format!(
+                "{} signals for the {} inputs of {} / {}",
+                inputs.len(),
+                M::INPUTS.len(),
+                M::TRAIN,
+                M::VARIANT
+            ),
+        });
+    }
+    if !(t0.is_finite() && tf.is_finite() && tf > t0) {
+        return Err(SimError::InvalidInput {
+            what: format!("time span [{t0}, {tf}] must be finite with t0 < tf"),
+        });
+    }
+    let mut breaks: Vec<f64> = inputs.iter().flat_map(|s| s.breakpoints(t0, tf)).collect();
+    breaks.sort_by(f64::total_cmp);
+    breaks.dedup();
+    breaks.push(tf);
+
+    let nsw = M::SWITCHES.len();
+    let mut plant = SignalPlant {
+        model,
+        p,
+        inputs,
+        mode: SwitchMode::new(nsw),
+    };
+    let u_at = |plant: &SignalPlant<M>, t: f64| plant.u(t);
+    // The first mode: from the state, as if every element had just been declared.
+    let (u, n) = u_at(&plant, t0);
+    let natural = natural_mode(model, p, &x0.data.0[0], &u[..n]);
+    plant.mode = complementarity::decide(model, p, &x0.data.0[0], &u[..n], t0, &natural, None, &opts.modes)?;
+
+    let mut traj = Trajectory {
+        t: Vec::new(),
+        x: Vec::new(),
+        segment: Vec::new(),
+        segments: Vec::new(),
+        events: Vec::new(),
+        stats: Stats::default(),
+    };
+    let (mut t, mut x) = (t0, x0);
+    let mut next_break = 0;
+    let mut switches = 0usize;
+    while t < tf {
+        while breaks[next_break] <= t {
+            next_break += 1;
+        }
+        let t_end = breaks[next_break];
+        let mut guards = Guards {
+            plant: &plant,
+            points: opts.guard_points,
+            tol: opts.event_tol,
+            fired: None,
+            values: vec![SwitchValues::default(); nsw],
+        };
+        let sol = run(&plant, t, t_end, x, &opts.method, &mut guards)?;
+        let fired = guards.fired;
+        let seg = traj.segments.len();
+        let mut stats = sol.stats;
+        stats.points = 0;
+        add_stats(&mut traj.stats, &stats);
+        let end = sol.stopped.unwrap_or(t_end);
+        let last = *sol.x.last().unwrap_or(&x);
+        for (ti, xi) in sol.t.iter().zip(&sol.x) {
+            traj.t.push(*ti);
+            traj.x.push(*xi);
+            traj.segment.push(seg);
+        }
+        traj.segments.push(Segment {
+            t0: t,
+            t1: end,
+            mode: plant.mode,
+            dense: sol.dense.unwrap_or_default(),
+        });
+        t = end;
+        x = last;
+        if t >= tf {
+            break;
+        }
+        // A guard fired (an event) or a breakpoint was reached: decide the mode again.
+        let exit = fired.filter(|(ts, _)| *ts == end).map(|(_, e)| e);
+        let (u, n) = u_at(&plant, t);
+        let before = plant.mode;
+        let after =
+            complementarity::decide(model, p, &x.data.0[0], &u[..n], t, &before, exit, &opts.modes)?;
+        for i in 0..nsw {
+            let (a, b) = (before.phase(i), after.phase(i));
+            let drive = before.a_drives(i) != after.a_drives(i);
+            if a != b || drive {
+                traj.events.push(Event {
+                    t,
+                    element: i,
+                    name: M::SWITCHES[i].name,
+                    kind: EventKind::of(M::SWITCHES[i].kind, a, b),
+                    from: a,
+                    to: b,
+                });
+            }
+        }
+        plant.mode = after;
+        switches += 1;
+        if switches > opts.max_events {
+            return Err(SimError::TooManyEvents {
+                max: opts.max_events,
+                t,
+            });
+        }
+    }
+    traj.stats.points = traj.t.len();
+    Ok(traj)
+}
+
+/// The mode a state suggests without history (see the generated `rhs`).
+fn natural_mode<M: Model<N>, const N: usize>(
+    model: &M,
+    p: &[f64],
+    x: &[f64; N],
+    u: &[f64],
+) -> SwitchMode {
+    let n = M::SWITCHES.len();
+    let mut mode = SwitchMode::new(n);
+    let mut v = vec![SwitchValues::default(); n];
+    model.switch_values(p, x, u, &mode, &mut v);
+    for i in 0..n {
+        let phase = crate::switching::natural_phase(
+            M::SWITCHES[i].kind,
+            v[i].slip,
+            v[i].kinetic,
+            v[i].upper.max(0.0),
+        );
+        mode.set_phase(i, phase);
+    }
+    mode
+}
+
+fn add_stats(into: &mut Stats, s: &Stats) {
+    into.steps += s.steps;
+    into.rejected += s.rejected;
+    into.rhs_evals += s.rhs_evals;
+    into.jacobian_evals += s.jacobian_evals;
+    into.lu_decompositions += s.lu_decompositions;
+}
+
+/// One segment with the chosen solver, dense output on.
+fn run<S: OdeSystem<N>, O: StepObserver<N>, const N: usize>(
+    sys: &S,
+    t0: f64,
+    tf: f64,
+    x0: SVector<f64, N>,
+    method: &Method,
+    obs: &mut O,
+) -> Result<Solution<N>, SolveError> {
+    match method {
+        Method::Ode45(o) => {
+            let o = Ode45Options {
+                dense_output: true,
+                ..o.clone()
+            };
+            crate::ode45_observed(sys, t0, tf, x0, &o, obs)
+        }
+        Method::Dopri5(o) => {
+            let o = Dopri5Options {
+                dense_output: true,
+                ..o.clone()
+            };
+            crate::dopri5_observed(sys, t0, tf, x0, &o, obs)
+        }
+        Method::Rodas(o) => {
+            let o = RodasOptions {
+                dense_output: true,
+                ..o.clone()
+            };
+            crate::rodas_observed(sys, t0, tf, x0, &o, obs)
+        }
+    }
+}

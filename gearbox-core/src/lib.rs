@@ -53,6 +53,7 @@ pub mod system;
 // Solvers.
 pub mod dopri5;
 pub mod dormand_prince;
+pub mod lu;
 pub mod ode45;
 pub mod reference_problems;
 pub mod rodas;

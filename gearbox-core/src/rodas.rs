@@ -37,18 +37,8 @@
 //! * **Singular iteration matrix**: as RODAS does, `h` is halved and the factorisation
 //!   retried, at most five times in a row, then [`SolveError::SingularMatrix`].
 //!
-//! The LU factorisation is a small partial-pivoting Doolittle routine on `SMatrix` (the
-//! algorithm of nalgebra's `LU` and of Hairer's DEC). nalgebra's `LU` on a const-generic
-//! `SMatrix<f64, N, N>` requires the bound `Const<N>: DimMin<Const<N>, Output = Const<N>>`,
-//! which would leak into the signature of every generic caller; this one needs no bounds,
-//! allocates nothing, and reports a zero or non-finite pivot as singular.
-//!
-//! **Large systems.** Up to [`STACK_LU_MAX`] states the iteration matrix and its factors
-//! live on the stack ([`Lu`]). Above, they are built and factorised on the heap, row-major
-//! (`HeapLu`, the same operations in the same order, so the same factors): a step holds
-//! several `N × N` matrices, and at 399 states (a 200-lump chain) each is 1.3 MB, more
-//! than a thread's stack allows in an unoptimised build. The choice is made at
-//! monomorphisation (`if const`), so small systems run exactly the stack code.
+//! The iteration matrix is factorised by [`lu`](mod@crate::lu) (on the stack up to
+//! [`STACK_LU_MAX`] states, on the heap above).
 
 // Clippy: the Rodas4 coefficients are kept digit for digit as published in rodas.f.
 #![allow(clippy::excessive_precision)]
@@ -56,6 +46,8 @@
 use nalgebra::{SMatrix, SVector};
 
 use crate::OdeSystem;
+use crate::lu::{HeapLu, Solve, shifted};
+pub use crate::lu::{Lu, STACK_LU_MAX};
 use crate::solver::{
     DenseOutput, DenseStep, Interpolant, Output, Solution, SolveError, all_finite,
     check_step_option, rms_error_norm,
@@ -108,170 +100,6 @@ const DD32: f64 = 0.6087714651680015e+01;
 const DD33: f64 = 0.1643084320892478e+02;
 const DD34: f64 = 0.2476722511418386e+02;
 const DD35: f64 = -0.6594389125716872e+01;
-
-/// LU factorisation with partial pivoting, `P A = L U` (unit lower `L`), on the stack.
-#[derive(Clone, Copy, Debug)]
-pub struct Lu<const N: usize> {
-    lu: SMatrix<f64, N, N>,
-    perm: [usize; N],
-}
-
-impl<const N: usize> Lu<N> {
-    /// Factorise `a`; `None` if a pivot is zero or not finite (the matrix is singular to
-    /// working precision, or contains NaN/inf).
-    pub fn factor(mut a: SMatrix<f64, N, N>) -> Option<Self> {
-        let mut perm: [usize; N] = core::array::from_fn(|i| i);
-        for k in 0..N {
-            let mut p = k;
-            let mut big = a[(k, k)].abs();
-            for i in k + 1..N {
-                let v = a[(i, k)].abs();
-                if v > big || v.is_nan() {
-                    big = v;
-                    p = i;
-                }
-            }
-            if !(big > 0.0 && big.is_finite()) {
-                return None;
-            }
-            if p != k {
-                a.swap_rows(k, p);
-                perm.swap(k, p);
-            }
-            let pivot = a[(k, k)];
-            for i in k + 1..N {
-                let l = a[(i, k)] / pivot;
-                a[(i, k)] = l;
-                if l != 0.0 {
-                    for j in k + 1..N {
-                        let akj = a[(k, j)];
-                        a[(i, j)] -= l * akj;
-                    }
-                }
-            }
-        }
-        Some(Self { lu: a, perm })
-    }
-
-    /// Solve `A x = b`.
-    pub fn solve(&self, b: &SVector<f64, N>) -> SVector<f64, N> {
-        let mut x = SVector::<f64, N>::from_fn(|i, _| b[self.perm[i]]);
-        for i in 0..N {
-            let mut s = x[i];
-            for j in 0..i {
-                s -= self.lu[(i, j)] * x[j];
-            }
-            x[i] = s;
-        }
-        for i in (0..N).rev() {
-            let mut s = x[i];
-            for j in i + 1..N {
-                s -= self.lu[(i, j)] * x[j];
-            }
-            x[i] = s / self.lu[(i, i)];
-        }
-        x
-    }
-}
-
-/// Largest dimension whose iteration matrix is factorised on the stack ([`Lu`]); larger
-/// systems use a heap-allocated, row-major factorisation with the same arithmetic.
-pub const STACK_LU_MAX: usize = 32;
-
-/// What the stages need of a factorised iteration matrix.
-trait Solve<const N: usize> {
-    fn solve(&self, b: &SVector<f64, N>) -> SVector<f64, N>;
-}
-
-impl<const N: usize> Solve<N> for Lu<N> {
-    fn solve(&self, b: &SVector<f64, N>) -> SVector<f64, N> {
-        Lu::solve(self, b)
-    }
-}
-
-/// [`Lu`] of the iteration matrix `I/(γh) − J`, built and factorised on the heap, row-major
-/// (the row operations of the elimination run along contiguous memory). Same pivoting and
-/// the same operations in the same order as [`Lu::factor`], hence the same factors.
-struct HeapLu<const N: usize> {
-    /// Row-major `N × N`.
-    lu: Vec<f64>,
-    perm: Vec<usize>,
-}
-
-impl<const N: usize> HeapLu<N> {
-    /// Factorise `I/(γh) − J` (`None`: singular, as [`Lu::factor`]).
-    fn factor_iteration(jac: &SMatrix<f64, N, N>, h: f64) -> Option<Self> {
-        let d = 1.0 / (GAMMA * h);
-        let mut a = vec![0.0; N * N];
-        for i in 0..N {
-            for j in 0..N {
-                a[i * N + j] = -jac[(i, j)];
-            }
-            a[i * N + i] += d;
-        }
-        Self::factor(a)
-    }
-
-    /// Factorise the row-major matrix `a`.
-    fn factor(mut a: Vec<f64>) -> Option<Self> {
-        let mut perm: Vec<usize> = (0..N).collect();
-        for k in 0..N {
-            let mut p = k;
-            let mut big = a[k * N + k].abs();
-            for i in k + 1..N {
-                let v = a[i * N + k].abs();
-                if v > big || v.is_nan() {
-                    big = v;
-                    p = i;
-                }
-            }
-            if !(big > 0.0 && big.is_finite()) {
-                return None;
-            }
-            if p != k {
-                for j in 0..N {
-                    a.swap(k * N + j, p * N + j);
-                }
-                perm.swap(k, p);
-            }
-            let (upper, lower) = a.split_at_mut((k + 1) * N);
-            let row_k = &upper[k * N..];
-            let pivot = row_k[k];
-            for row_i in lower.chunks_exact_mut(N) {
-                let l = row_i[k] / pivot;
-                row_i[k] = l;
-                if l != 0.0 {
-                    for j in k + 1..N {
-                        row_i[j] -= l * row_k[j];
-                    }
-                }
-            }
-        }
-        Some(Self { lu: a, perm })
-    }
-}
-
-impl<const N: usize> Solve<N> for HeapLu<N> {
-    fn solve(&self, b: &SVector<f64, N>) -> SVector<f64, N> {
-        let lu = &self.lu;
-        let mut x = SVector::<f64, N>::from_fn(|i, _| b[self.perm[i]]);
-        for i in 0..N {
-            let mut s = x[i];
-            for j in 0..i {
-                s -= lu[i * N + j] * x[j];
-            }
-            x[i] = s;
-        }
-        for i in (0..N).rev() {
-            let mut s = x[i];
-            for j in i + 1..N {
-                s -= lu[i * N + j] * x[j];
-            }
-            x[i] = s / lu[i * N + i];
-        }
-        x
-    }
-}
 
 /// One Rodas4 step: the solution, the embedded error vector and the stage values.
 #[derive(Clone, Debug)]
@@ -329,12 +157,7 @@ fn stages<S: OdeSystem<N>, const N: usize>(
 
 /// The iteration matrix `I/(γh) − J`.
 fn iteration_matrix<const N: usize>(jac: &SMatrix<f64, N, N>, h: f64) -> SMatrix<f64, N, N> {
-    let mut m = -jac;
-    let d = 1.0 / (GAMMA * h);
-    for i in 0..N {
-        m[(i, i)] += d;
-    }
-    m
+    shifted(jac, 1.0 / (GAMMA * h))
 }
 
 /// Factorise `I/(γh) − J` (on the stack up to [`STACK_LU_MAX`] states, on the heap above)
@@ -353,7 +176,7 @@ fn attempt<S: OdeSystem<N>, const N: usize>(
         let lu = Lu::factor(iteration_matrix(jac, h))?;
         Some(stages(sys, t, y, f0, fx, &lu, h))
     } else {
-        let lu = HeapLu::<N>::factor_iteration(jac, h)?;
+        let lu = HeapLu::<N>::factor_shifted(jac, 1.0 / (GAMMA * h))?;
         Some(stages(sys, t, y, f0, fx, &lu, h))
     }
 }
@@ -941,45 +764,6 @@ mod tests {
         assert!(worst < 1e-5, "worst {worst:e}");
     }
 
-    /// A deterministic, non-symmetric test Jacobian whose iteration matrix needs pivoting.
-    fn test_jacobian<const N: usize>() -> SMatrix<f64, N, N> {
-        let mut z: u64 = 0x2545_F491_4F6C_DD1D;
-        SMatrix::from_fn(|i, j| {
-            z ^= z << 13;
-            z ^= z >> 7;
-            z ^= z << 17;
-            let u = (z >> 11) as f64 / (1u64 << 53) as f64 - 0.5;
-            if i == j { 50.0 * u } else { 10.0 * u }
-        })
-    }
-
-    fn heap_equals_stack<const N: usize>() {
-        let jac = test_jacobian::<N>();
-        let b = SVector::<f64, N>::from_fn(|i, _| (i as f64 + 1.0).sin());
-        for h in [1e-3, 0.05, 1.0] {
-            let stack = Lu::factor(iteration_matrix(&jac, h)).unwrap();
-            let heap = HeapLu::<N>::factor_iteration(&jac, h).unwrap();
-            assert_eq!(stack.perm.to_vec(), heap.perm, "N = {N}, h = {h}");
-            for i in 0..N {
-                for j in 0..N {
-                    assert_eq!(stack.lu[(i, j)], heap.lu[i * N + j], "N = {N}, ({i}, {j})");
-                }
-            }
-            assert_eq!(Solve::solve(&stack, &b), Solve::solve(&heap, &b));
-        }
-    }
-
-    #[test]
-    fn heap_factorisation_equals_the_stack_one_exactly() {
-        heap_equals_stack::<5>();
-        heap_equals_stack::<40>();
-        // Singular on both paths: J = I/(γh) makes the iteration matrix zero.
-        let h = 0.5;
-        let jac = SMatrix::<f64, 40, 40>::identity() / (GAMMA * h);
-        assert!(HeapLu::<40>::factor_iteration(&jac, h).is_none());
-        assert!(Lu::factor(iteration_matrix(&jac, h)).is_none());
-    }
-
     #[test]
     fn a_step_above_the_stack_limit_solves_a_linear_system_exactly() {
         // ẏ = J y, J = −diag(1, …, 40) plus 0.5 on the superdiagonal: `step` (heap
@@ -1014,19 +798,6 @@ mod tests {
         };
         let p = (local(0.01) / local(0.005)).log2();
         assert!((4.5..5.5).contains(&p), "local order + 1 = {p}");
-    }
-
-    #[test]
-    fn lu_solves_and_detects_singularity() {
-        let a = SMatrix::<f64, 3, 3>::new(0.0, 2.0, 1.0, 1.0, 1.0, 0.0, 3.0, 0.0, 1.0);
-        let b = nalgebra::Vector3::new(1.0, 2.0, 3.0);
-        let x = Lu::factor(a).unwrap().solve(&b);
-        assert!((a * x - b).amax() < 1e-14);
-        let s = SMatrix::<f64, 3, 3>::new(1.0, 2.0, 3.0, 2.0, 4.0, 6.0, 0.0, 1.0, 1.0);
-        assert!(Lu::factor(s).is_none());
-        let mut n = a;
-        n[(1, 1)] = f64::NAN;
-        assert!(Lu::factor(n).is_none());
     }
 
     #[test]

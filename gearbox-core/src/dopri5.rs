@@ -30,8 +30,8 @@ use nalgebra::SVector;
 use crate::OdeSystem;
 use crate::dormand_prince;
 use crate::solver::{
-    DenseOutput, DenseStep, Interpolant, Output, Solution, SolveError, all_finite,
-    check_step_option, rms_error_norm,
+    DenseOutput, DenseStep, Interpolant, NoObserver, Output, Solution, SolveError, StepObserver,
+    all_finite, check_step_option, cut_step, observe, rms_error_norm,
 };
 use crate::solver::{
     MAX_NONFINITE_TRIALS, Start, StartOptions, StiffnessTest, check_controller, start,
@@ -121,12 +121,36 @@ impl Dopri5Options {
 /// trial is retried with `h/10`); [`SolveError::StepSizeTooSmall`] when `0.1|h| ≤ eps·|t|`;
 /// [`SolveError::LikelyStiff`] when the stiffness test fires (see the module docs);
 /// [`SolveError::MaxSteps`] after [`Dopri5Options::max_steps`] attempts.
+#[inline]
 pub fn dopri5<S: OdeSystem<N>, const N: usize>(
     sys: &S,
     t0: f64,
     tf: f64,
     x0: SVector<f64, N>,
     opts: &Dopri5Options,
+) -> Result<Solution<N>, SolveError> {
+    dopri5_observed(sys, t0, tf, x0, opts, &mut NoObserver)
+}
+
+/// [`dopri5`] showing every accepted step's dense output to `observer`, which may end the
+/// run inside the step ([`StepControl::Stop`](crate::solver::StepControl::Stop)).
+///
+/// While the observer continues, the result is exactly [`dopri5`]'s. When it stops at `t*`,
+/// the solution ends there ([`Solution::stopped`] is `Some(t*)`): requested
+/// [`times`](Dopri5Options::times) after `t*` are not produced, `(t*, x(t*))` is the last
+/// output point (from the interpolant, or the step's end state if `t*` is the step's end),
+/// and the dense output, if asked for, ends at `t*`. The step cut short counts in
+/// [`Stats::steps`](crate::Stats::steps).
+///
+/// # Errors
+/// As [`dopri5`]; also [`SolveError::InvalidInput`] if the observer stops at `t = NaN`.
+pub fn dopri5_observed<S: OdeSystem<N>, O: StepObserver<N>, const N: usize>(
+    sys: &S,
+    t0: f64,
+    tf: f64,
+    x0: SVector<f64, N>,
+    opts: &Dopri5Options,
+    observer: &mut O,
 ) -> Result<Solution<N>, SolveError> {
     opts.check()?;
     let Start {
@@ -165,6 +189,7 @@ pub fn dopri5<S: OdeSystem<N>, const N: usize>(
     let mut out = Output::new(opts.times.as_deref(), t0, &x0, dir);
     let mut dense = opts.dense_output.then(DenseOutput::new);
     let need_piece = opts.dense_output || opts.times.is_some();
+    let mut stopped = None;
 
     loop {
         if stats.steps + stats.rejected >= opts.max_steps {
@@ -223,9 +248,21 @@ pub fn dopri5<S: OdeSystem<N>, const N: usize>(
                 });
             }
 
-            let piece = need_piece.then(|| {
+            let mut piece = (need_piece || O::WANTS_STEPS).then(|| {
                 DenseStep::new(t, h, Interpolant::Dopri5, trial.hairer_coefficients(&y, h))
+                    .ending_at(t_new)
             });
+            if let Some(ts) = observe(observer, piece.as_ref())?
+                && let Some(p) = piece.take()
+            {
+                let (p, xs) = cut_step(p, ts, t_new, &trial.y_new);
+                out.stop(ts, &xs, &p);
+                if let Some(d) = dense.as_mut() {
+                    d.push(p);
+                }
+                stopped = Some(ts);
+                break;
+            }
             out.step(t_new, &trial.y_new, piece.as_ref());
             if let (Some(d), Some(p)) = (dense.as_mut(), piece) {
                 d.push(p);
@@ -260,6 +297,7 @@ pub fn dopri5<S: OdeSystem<N>, const N: usize>(
         x: out.x,
         stats,
         dense,
+        stopped,
     })
 }
 

@@ -73,10 +73,13 @@ pub mod transfer_function;
 pub mod verify;
 
 // --- solver re-exports (solver work adds here) ---
-pub use dopri5::{Dopri5Options, dopri5};
-pub use ode45::{Ode45Options, ode45};
-pub use rodas::{RodasOptions, rodas};
-pub use solver::{DenseOutput, DenseStep, Interpolant, Solution, SolveError, Stats};
+pub use dopri5::{Dopri5Options, dopri5, dopri5_observed};
+pub use ode45::{Ode45Options, ode45, ode45_observed};
+pub use rodas::{RodasOptions, rodas, rodas_observed};
+pub use solver::{
+    DenseOutput, DenseStep, Interpolant, NoObserver, Solution, SolveError, Stats, StepControl,
+    StepObserver,
+};
 
 // --- analysis re-exports (analysis work adds here) ---
 pub use bode::{Bode, Resonance, auto_grid, bode, log_grid};

@@ -40,8 +40,9 @@ use nalgebra::SVector;
 use crate::OdeSystem;
 use crate::dormand_prince;
 use crate::solver::{
-    DenseOutput, DenseStep, Interpolant, Solution, SolveError, Stats, StiffnessTest, all_finite,
-    check_common, check_step_option, matlab_eps,
+    DenseOutput, DenseStep, Interpolant, NoObserver, Solution, SolveError, Stats, StepObserver,
+    StiffnessTest, all_finite, check_common, check_step_option, matlab_eps, observe,
+    push_stop_point,
 };
 
 /// Options of [`ode45`]; [`Default`] and [`Ode45Options::matlab`] are MATLAB's `odeset`
@@ -122,12 +123,35 @@ fn inf_norm_weighted<const N: usize>(v: &SVector<f64, N>, w: impl Fn(usize) -> f
 /// [`SolveError::StepSizeTooSmall`] where MATLAB warns "Unable to meet integration
 /// tolerances without reducing the step size below the smallest value allowed";
 /// [`SolveError::MaxSteps`] when [`Ode45Options::max_steps`] attempts did not reach `tf`.
+#[inline]
 pub fn ode45<S: OdeSystem<N>, const N: usize>(
     sys: &S,
     t0: f64,
     tf: f64,
     x0: SVector<f64, N>,
     opts: &Ode45Options,
+) -> Result<Solution<N>, SolveError> {
+    ode45_observed(sys, t0, tf, x0, opts, &mut NoObserver)
+}
+
+/// [`ode45`] showing every accepted step's `ntrp45` interpolant to `observer`, which may end
+/// the run inside the step ([`StepControl::Stop`](crate::solver::StepControl::Stop)).
+///
+/// While the observer continues, the result is exactly [`ode45`]'s. When it stops at `t*`,
+/// the solution ends there ([`Solution::stopped`] is `Some(t*)`): the step's `Refine` points
+/// up to `t*` are kept, those after it dropped, `(t*, x(t*))` is the last output point (from
+/// the interpolant, or the step's end state if `t*` is the step's end), and the dense output,
+/// if asked for, ends at `t*`. The step cut short counts in [`Stats::steps`].
+///
+/// # Errors
+/// As [`ode45`]; also [`SolveError::InvalidInput`] if the observer stops at `t = NaN`.
+pub fn ode45_observed<S: OdeSystem<N>, O: StepObserver<N>, const N: usize>(
+    sys: &S,
+    t0: f64,
+    tf: f64,
+    x0: SVector<f64, N>,
+    opts: &Ode45Options,
+    observer: &mut O,
 ) -> Result<Solution<N>, SolveError> {
     check_common(t0, tf, &x0, opts.rtol, opts.atol, opts.max_steps)?;
     check_step_option("max_step", opts.max_step)?;
@@ -178,6 +202,7 @@ pub fn ode45<S: OdeSystem<N>, const N: usize>(
     };
     let mut f1 = f0;
     let mut stiffness = opts.stiffness_check.map(StiffnessTest::new);
+    let stopped;
 
     /* The main loop. */
     let mut done = false;
@@ -245,26 +270,42 @@ pub fn ode45<S: OdeSystem<N>, const N: usize>(
             });
         }
 
-        /* Output: refine − 1 interpolated points, then the step end. */
+        let mut piece = (dense.is_some() || O::WANTS_STEPS).then(|| {
+            DenseStep::new(t, h, Interpolant::Ode45, trial.ode45_coefficients(&y)).ending_at(tnew)
+        });
+        let stop = observe(observer, piece.as_ref())?;
+
+        /* Output: refine − 1 interpolated points, then the step end (up to a stop). */
         for j in 1..refine {
             let tref = t + (tnew - t) * (j as f64 / refine as f64);
+            if stop.is_some_and(|ts| (tref - ts) * tdir > 0.0) {
+                break;
+            }
             // The same s as DenseStep::eval: MATLAB's (tinterp − t)/h.
             let w = dormand_prince::ode45_weights((tref - t) / h);
             tout.push(tref);
             yout.push(dormand_prince::ode45_interpolate(&y, h, &w, &trial.k));
         }
+        if let Some(ts) = stop
+            && ts != tnew
+            && let Some(p) = piece.take()
+        {
+            let p = p.ending_at(ts);
+            push_stop_point(&mut tout, &mut yout, ts, &p.eval(ts));
+            if let Some(d) = dense.as_mut() {
+                d.push(p);
+            }
+            stopped = stop;
+            break;
+        }
         tout.push(tnew);
         yout.push(trial.y_new);
-        if let Some(d) = dense.as_mut() {
-            d.push(DenseStep::new(
-                t,
-                h,
-                Interpolant::Ode45,
-                trial.ode45_coefficients(&y),
-            ));
+        if let (Some(d), Some(p)) = (dense.as_mut(), piece) {
+            d.push(p);
         }
 
-        if done {
+        if done || stop.is_some() {
+            stopped = stop;
             break;
         }
 
@@ -289,6 +330,7 @@ pub fn ode45<S: OdeSystem<N>, const N: usize>(
         x: yout,
         stats,
         dense,
+        stopped,
     })
 }
 

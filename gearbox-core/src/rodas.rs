@@ -30,10 +30,11 @@
 //!   rejection the next step may not grow.
 //! * **Continuous output** (the `d`-coefficients of RODAS, order 3):
 //!   `y(t + θh) = (1 − θ) y + θ (y₁ + (1 − θ)(r₃ + θ r₄))`.
-//! * **Time derivative**: our models are autonomous (`∂f/∂t = 0`); for a system that is not,
-//!   leave [`RodasOptions::autonomous`] `false` and `∂f/∂t` is approximated by the forward
-//!   difference of RODAS, `δ = sqrt(eps·max(1e-5, |t|))`, one extra evaluation per step.
-//!   For an autonomous system the difference is exactly zero.
+//! * **Time derivative** `∂f/∂t(t, y)`, once per step with the Jacobian: the exact one when
+//!   [`OdeSystem::time_derivative`] returns it; else the forward difference of RODAS,
+//!   `δ = sqrt(eps·max(1e-5, |t|))`, one extra evaluation per step (exactly zero for an
+//!   autonomous system); none at all with [`RodasOptions::autonomous`], which asserts
+//!   `∂f/∂t = 0`.
 //! * **Singular iteration matrix**: as RODAS does, `h` is halved and the factorisation
 //!   retried, at most five times in a row, then [`SolveError::SingularMatrix`].
 //!
@@ -49,8 +50,8 @@ use crate::OdeSystem;
 use crate::lu::{HeapLu, Solve, shifted};
 pub use crate::lu::{Lu, STACK_LU_MAX};
 use crate::solver::{
-    DenseOutput, DenseStep, Interpolant, Output, Solution, SolveError, all_finite,
-    check_step_option, rms_error_norm,
+    DenseOutput, DenseStep, Interpolant, NoObserver, Output, Solution, SolveError, StepObserver,
+    all_finite, check_step_option, cut_step, observe, rms_error_norm,
 };
 use crate::solver::{MAX_NONFINITE_TRIALS, Start, StartOptions, check_controller, start};
 
@@ -220,8 +221,9 @@ pub struct RodasOptions {
     pub predictive: bool,
     /// Cap on step attempts (accepted plus rejected). Default `100_000`.
     pub max_steps: usize,
-    /// Assume `∂f/∂t = 0` and skip its finite-difference approximation. Default `false`
-    /// (one extra evaluation per step; exactly zero for autonomous systems anyway).
+    /// Assume `∂f/∂t = 0`: neither [`OdeSystem::time_derivative`] nor the finite difference
+    /// is used. Default `false` (the exact derivative if the system has one, else a forward
+    /// difference, one extra evaluation per step; exactly zero for autonomous systems anyway).
     pub autonomous: bool,
     /// Output times. Default `None`: `t0` and every accepted step. With `Some(times)`
     /// (monotone, inside `[t0, tf]`) the solution holds exactly these times, sampled from
@@ -277,12 +279,37 @@ impl RodasOptions {
 /// trial is retried with `h/10`);
 /// [`SolveError::StepSizeTooSmall`] when `0.1|h| ≤ eps·|t|`;
 /// [`SolveError::MaxSteps`] after [`RodasOptions::max_steps`] attempts.
+#[inline]
 pub fn rodas<S: OdeSystem<N>, const N: usize>(
     sys: &S,
     t0: f64,
     tf: f64,
     x0: SVector<f64, N>,
     opts: &RodasOptions,
+) -> Result<Solution<N>, SolveError> {
+    rodas_observed(sys, t0, tf, x0, opts, &mut NoObserver)
+}
+
+/// [`rodas`] showing every accepted step's continuous output to `observer`, which may end
+/// the run inside the step ([`StepControl::Stop`](crate::solver::StepControl::Stop)).
+///
+/// While the observer continues, the result is exactly [`rodas`]'s. When it stops at `t*`,
+/// the solution ends there ([`Solution::stopped`] is `Some(t*)`): requested
+/// [`times`](RodasOptions::times) after `t*` are not produced, `(t*, x(t*))` is the last
+/// output point (from the interpolant, or the step's end state if `t*` is the step's end),
+/// and the dense output, if asked for, ends at `t*`. The step is shown before `f(t1, y1)` is
+/// evaluated, so a stopped run does not spend that evaluation; the step cut short counts in
+/// [`Stats::steps`](crate::Stats::steps).
+///
+/// # Errors
+/// As [`rodas`]; also [`SolveError::InvalidInput`] if the observer stops at `t = NaN`.
+pub fn rodas_observed<S: OdeSystem<N>, O: StepObserver<N>, const N: usize>(
+    sys: &S,
+    t0: f64,
+    tf: f64,
+    x0: SVector<f64, N>,
+    opts: &RodasOptions,
+    observer: &mut O,
 ) -> Result<Solution<N>, SolveError> {
     opts.check()?;
     let Start {
@@ -315,6 +342,7 @@ pub fn rodas<S: OdeSystem<N>, const N: usize>(
     let mut out = Output::new(opts.times.as_deref(), t0, &x0, dir);
     let mut dense = opts.dense_output.then(DenseOutput::new);
     let need_piece = opts.dense_output || opts.times.is_some();
+    let mut stopped = None;
 
     let (mut reject, mut last) = (false, false);
     let (mut h_acc, mut err_acc) = (0.0_f64, 0.0_f64);
@@ -328,10 +356,15 @@ pub fn rodas<S: OdeSystem<N>, const N: usize>(
             jac = sys.jacobian(t, &y);
             stats.jacobian_evals += 1;
             if !opts.autonomous {
-                let delt = (uround * 1e-5_f64.max(t.abs())).sqrt();
-                let f1 = sys.rhs(t + delt, &y);
-                stats.rhs_evals += 1;
-                fx = Some((f1 - f0) / delt);
+                fx = Some(match sys.time_derivative(t, &y) {
+                    Some(exact) => exact,
+                    None => {
+                        let delt = (uround * 1e-5_f64.max(t.abs())).sqrt();
+                        let f1 = sys.rhs(t + delt, &y);
+                        stats.rhs_evals += 1;
+                        (f1 - f0) / delt
+                    }
+                });
             }
             need_jacobian = false;
         }
@@ -394,6 +427,21 @@ pub fn rodas<S: OdeSystem<N>, const N: usize>(
                 h_acc = h;
                 err_acc = err.max(1e-2);
             }
+            let mut piece = (need_piece || O::WANTS_STEPS).then(|| {
+                DenseStep::new(t, h, Interpolant::Rodas, trial.dense_coefficients(&y))
+                    .ending_at(t_new)
+            });
+            if let Some(ts) = observe(observer, piece.as_ref())?
+                && let Some(p) = piece.take()
+            {
+                let (p, xs) = cut_step(p, ts, t_new, &trial.y_new);
+                out.stop(ts, &xs, &p);
+                if let Some(d) = dense.as_mut() {
+                    d.push(p);
+                }
+                stopped = Some(ts);
+                break;
+            }
             let f_new = sys.rhs(t_new, &trial.y_new);
             stats.rhs_evals += 1;
             if !all_finite(&f_new) {
@@ -403,8 +451,6 @@ pub fn rodas<S: OdeSystem<N>, const N: usize>(
                 });
             }
 
-            let piece = need_piece
-                .then(|| DenseStep::new(t, h, Interpolant::Rodas, trial.dense_coefficients(&y)));
             out.step(t_new, &trial.y_new, piece.as_ref());
             if let (Some(d), Some(p)) = (dense.as_mut(), piece) {
                 d.push(p);
@@ -439,6 +485,7 @@ pub fn rodas<S: OdeSystem<N>, const N: usize>(
         x: out.x,
         stats,
         dense,
+        stopped,
     })
 }
 
@@ -448,6 +495,7 @@ mod tests {
     use crate::FnSystem;
     use crate::dopri5::{Dopri5Options, dopri5};
     use crate::reference_problems as rp;
+    use crate::solver::Stats;
     use nalgebra::{SMatrix, SVector, Vector1};
 
     /// The compliant-mesh tiltrotor, derived by hand: states
@@ -721,22 +769,64 @@ mod tests {
         }
     }
 
+    /// `y' = cos t`, `y(0) = 0` (exact `sin t`), with its exact `∂f/∂t = −sin t` (calls
+    /// counted) or, with `exact: false`, without (the default `None`).
+    struct Cosine {
+        exact: bool,
+        calls: std::cell::Cell<usize>,
+    }
+
+    impl OdeSystem<1> for Cosine {
+        fn rhs(&self, t: f64, _y: &Vector1<f64>) -> Vector1<f64> {
+            Vector1::new(t.cos())
+        }
+        fn jacobian(&self, _t: f64, _y: &Vector1<f64>) -> SMatrix<f64, 1, 1> {
+            SMatrix::zeros()
+        }
+        fn time_derivative(&self, t: f64, _y: &Vector1<f64>) -> Option<Vector1<f64>> {
+            self.calls.set(self.calls.get() + 1);
+            self.exact.then(|| Vector1::new(-t.sin()))
+        }
+    }
+
     #[test]
-    fn non_autonomous_time_derivative() {
-        // y' = cos t, y(0) = 0: exact sin t; needs ∂f/∂t.
-        let sys = FnSystem {
-            f: |t: f64, _y: &Vector1<f64>| Vector1::new(t.cos()),
-            jac: |_t: f64, _y: &Vector1<f64>| SMatrix::<f64, 1, 1>::zeros(),
+    fn non_autonomous_time_derivative_exact_or_by_difference() {
+        let run = |exact: bool, autonomous: bool| {
+            let sys = Cosine {
+                exact,
+                calls: Default::default(),
+            };
+            let opts = RodasOptions {
+                autonomous,
+                times: Some((0..=30).map(|i| 0.1 * i as f64).collect()),
+                ..RodasOptions::with_tolerances(1e-8, 1e-10)
+            };
+            let sol = rodas(&sys, 0.0, 3.0, Vector1::zeros(), &opts).unwrap();
+            (sol, sys.calls.get())
         };
-        let sol = rodas(
-            &sys,
-            0.0,
-            3.0,
-            Vector1::zeros(),
-            &RodasOptions::with_tolerances(1e-8, 1e-10),
-        )
-        .unwrap();
-        assert!((sol.last().unwrap()[0] - 3f64.sin()).abs() < 1e-6);
+        let (fd, fd_calls) = run(false, false);
+        let (ex, ex_calls) = run(true, false);
+        for sol in [&fd, &ex] {
+            assert!((sol.last().unwrap()[0] - 3f64.sin()).abs() < 1e-6);
+        }
+        // Asked once per Jacobian in both runs; only the difference spends an evaluation.
+        assert_eq!(fd_calls, fd.stats.jacobian_evals);
+        assert_eq!(ex_calls, ex.stats.jacobian_evals);
+        // What each run evaluated: f(t0), HINIT's trial, five stages per attempt, f(t1, y1)
+        // per accepted step, plus one per Jacobian for the forward difference only.
+        let fd_count = |s: &Stats| s.rhs_evals - (2 + 5 * (s.steps + s.rejected) + s.steps);
+        assert_eq!(fd_count(&fd.stats), fd.stats.jacobian_evals);
+        assert_eq!(fd_count(&ex.stats), 0);
+        // The difference is −sin t to about sqrt(eps): the same solution to well within
+        // the tolerance, and (here) the same number of accepted steps.
+        assert_eq!(ex.stats.steps, fd.stats.steps);
+        for ((t, a), b) in fd.t.iter().zip(&fd.x).zip(&ex.x) {
+            assert!((a - b).amax() < 1e-8, "t = {t}: {a} vs {b}");
+        }
+        // `autonomous: true` asks for neither (and is wrong here: ∂f/∂t is not 0).
+        let (au, au_calls) = run(true, true);
+        assert_eq!(au_calls, 0);
+        assert_eq!(fd_count(&au.stats), 0);
     }
 
     #[test]

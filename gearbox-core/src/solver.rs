@@ -7,9 +7,25 @@
 //! detection) and [`rodas`](mod@crate::rodas) (the stiff Rosenbrock method Rodas4 with the exact
 //! Jacobian). The Dormand–Prince tableau they share is in
 //! [`dormand_prince`](mod@crate::dormand_prince).
+//!
+//! **Observing the steps.** Each solver has an `*_observed` form
+//! ([`ode45_observed`](crate::ode45::ode45_observed),
+//! [`dopri5_observed`](crate::dopri5::dopri5_observed),
+//! [`rodas_observed`](crate::rodas::rodas_observed)) that hands every accepted step's
+//! continuous extension to a [`StepObserver`], which may end the run inside that step
+//! ([`StepControl::Stop`]): the hook a hybrid simulation locates its events with.
 
 use nalgebra::SVector;
 use thiserror::Error;
+
+mod dense_output;
+mod observer;
+pub(crate) use dense_output::ordered;
+pub use dense_output::{DenseOutput, DenseStep, Interpolant};
+pub use observer::{NoObserver, StepControl, StepObserver};
+pub(crate) use observer::{cut_step, observe, push_stop_point};
+#[cfg(test)]
+mod observer_tests;
 
 /// Work counters returned with every solution.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -38,12 +54,18 @@ pub struct Solution<const N: usize> {
     pub x: Vec<SVector<f64, N>>,
     /// Work counters.
     pub stats: Stats,
-    /// Continuous extension over `[t0, tf]`, if the solver was asked for it.
+    /// Continuous extension over `[t0, tf]` (over `[t0, stopped]` for a stopped run), if the
+    /// solver was asked for it.
     pub dense: Option<DenseOutput<N>>,
+    /// `Some(t)` when a [`StepObserver`] ended the run at `t` (possibly `t = tf`, asked for on
+    /// the last step); `None` when the run reached `tf` on its own. A stopped run's last output
+    /// point is `(t, x(t))`, and nothing after `t` is output.
+    pub stopped: Option<f64>,
 }
 
 impl<const N: usize> Solution<N> {
-    /// The last output state (the state at `tf` unless the output grid ends earlier).
+    /// The last output state (the state at `tf`, or at [`stopped`](Self::stopped), unless
+    /// requested output times end earlier).
     pub fn last(&self) -> Option<&SVector<f64, N>> {
         self.x.last()
     }
@@ -51,176 +73,6 @@ impl<const N: usize> Solution<N> {
     /// Component `i` of every output state, e.g. one state's time history.
     pub fn component(&self, i: usize) -> Vec<f64> {
         self.x.iter().map(|x| x[i]).collect()
-    }
-}
-
-/// Which continuous extension a [`DenseStep`] evaluates.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Interpolant {
-    /// MATLAB's `ntrp45`: `y + h Σ bᵢ(s) kᵢ` with the quartic weights of
-    /// [`dormand_prince::ODE45_BI`](crate::dormand_prince::ODE45_BI). Coefficients stored:
-    /// `[y, k1, k3, k4, k5, k6, k7]`.
-    Ode45,
-    /// Hairer's DOPRI5 dense output (Hairer, Nørsett & Wanner I, §II.6):
-    /// `r1 + θ(r2 + θ'(r3 + θ(r4 + θ' r5)))`, θ' = 1 − θ. Coefficients `[r1, …, r5]`.
-    Dopri5,
-    /// The continuous output of Rodas (Hairer & Wanner II, §IV.7):
-    /// `r1 θ' + θ(r2 + θ'(r3 + θ r4))`. Coefficients `[y_old, y_new, r3, r4]`.
-    Rodas,
-}
-
-/// The interpolant of one accepted step `[t0, t1]` (`t1 = t0 + h`).
-#[derive(Clone, Debug)]
-pub struct DenseStep<const N: usize> {
-    t0: f64,
-    h: f64,
-    kind: Interpolant,
-    c: [SVector<f64, N>; 7],
-}
-
-impl<const N: usize> DenseStep<N> {
-    /// A step's interpolant from its coefficients (layout as documented on [`Interpolant`];
-    /// unused trailing entries are ignored).
-    pub fn new(t0: f64, h: f64, kind: Interpolant, c: [SVector<f64, N>; 7]) -> Self {
-        Self { t0, h, kind, c }
-    }
-
-    /// Start of the step.
-    pub fn t0(&self) -> f64 {
-        self.t0
-    }
-
-    /// End of the step, `t0 + h`.
-    pub fn t1(&self) -> f64 {
-        self.t0 + self.h
-    }
-
-    /// Signed step size.
-    pub fn h(&self) -> f64 {
-        self.h
-    }
-
-    /// Which continuous extension this step evaluates.
-    pub fn kind(&self) -> Interpolant {
-        self.kind
-    }
-
-    /// Whether `t` lies in the closed step interval.
-    pub fn contains(&self, t: f64) -> bool {
-        let (a, b) = ordered(self.t0, self.t1());
-        a <= t && t <= b
-    }
-
-    /// The interpolated state at `t`. Inside the step this is the solver's continuous
-    /// extension; outside it the polynomial is extrapolated (callers that need the span check
-    /// use [`DenseOutput::eval`]).
-    pub fn eval(&self, t: f64) -> SVector<f64, N> {
-        SVector::from_fn(|i, _| self.eval_component(i, t))
-    }
-
-    /// Component `i` of the interpolated state at `t` (cheap enough for root finding).
-    pub fn eval_component(&self, i: usize, t: f64) -> f64 {
-        let s = (t - self.t0) / self.h;
-        let c = &self.c;
-        match self.kind {
-            Interpolant::Ode45 => {
-                // Exactly MATLAB's ntrp45split: the same grouping of operations.
-                let w = crate::dormand_prince::ode45_weights(s);
-                c[0][i]
-                    + self.h
-                        * (c[1][i] * w[0]
-                            + c[2][i] * w[2]
-                            + c[3][i] * w[3]
-                            + c[4][i] * w[4]
-                            + c[5][i] * w[5]
-                            + c[6][i] * w[6])
-            }
-            Interpolant::Dopri5 => {
-                let s1 = 1.0 - s;
-                c[0][i] + s * (c[1][i] + s1 * (c[2][i] + s * (c[3][i] + s1 * c[4][i])))
-            }
-            Interpolant::Rodas => {
-                let s1 = 1.0 - s;
-                c[0][i] * s1 + s * (c[1][i] + s1 * (c[2][i] + s * c[3][i]))
-            }
-        }
-    }
-}
-
-fn ordered(a: f64, b: f64) -> (f64, f64) {
-    if a <= b { (a, b) } else { (b, a) }
-}
-
-/// The continuous extension of a whole run: one [`DenseStep`] per accepted step, in order.
-///
-/// Use [`eval`](Self::eval) to sample anywhere in the span, or walk
-/// [`steps`](Self::steps) to work step by step (each step's polynomial is smooth, so maxima
-/// can be bracketed and refined inside a step).
-#[derive(Clone, Debug, Default)]
-pub struct DenseOutput<const N: usize> {
-    steps: Vec<DenseStep<N>>,
-}
-
-impl<const N: usize> DenseOutput<N> {
-    /// An empty dense output.
-    pub fn new() -> Self {
-        Self { steps: Vec::new() }
-    }
-
-    /// Append the next accepted step (it must start where the previous one ended).
-    pub fn push(&mut self, step: DenseStep<N>) {
-        self.steps.push(step);
-    }
-
-    /// The per-step interpolants, in the order of integration.
-    pub fn steps(&self) -> &[DenseStep<N>] {
-        &self.steps
-    }
-
-    /// Number of steps.
-    pub fn len(&self) -> usize {
-        self.steps.len()
-    }
-
-    /// Whether there are no steps.
-    pub fn is_empty(&self) -> bool {
-        self.steps.is_empty()
-    }
-
-    /// The step boundaries `t0, t1, …, tf` (one more than the number of steps).
-    pub fn breakpoints(&self) -> Vec<f64> {
-        let mut b = Vec::with_capacity(self.steps.len() + 1);
-        if let Some(first) = self.steps.first() {
-            b.push(first.t0());
-        }
-        b.extend(self.steps.iter().map(DenseStep::t1));
-        b
-    }
-
-    /// The covered span `(t_start, t_end)` in the direction of integration.
-    pub fn span(&self) -> Option<(f64, f64)> {
-        Some((self.steps.first()?.t0(), self.steps.last()?.t1()))
-    }
-
-    /// The index of the step whose interval contains `t`, or `None` outside the span.
-    pub fn step_index(&self, t: f64) -> Option<usize> {
-        let (a, b) = self.span()?;
-        let (lo, hi) = ordered(a, b);
-        if !(lo <= t && t <= hi) {
-            return None;
-        }
-        let forward = b >= a;
-        // First step whose end is at or beyond t in the direction of integration.
-        let idx = self
-            .steps
-            .partition_point(|s| if forward { s.t1() < t } else { s.t1() > t });
-        Some(idx.min(self.steps.len() - 1))
-    }
-
-    /// The interpolated state at `t`, or `None` if `t` is outside the span (or NaN).
-    pub fn eval(&self, t: f64) -> Option<SVector<f64, N>> {
-        let i = self.step_index(t)?;
-        Some(self.steps[i].eval(t))
     }
 }
 
@@ -513,6 +365,20 @@ impl<'a, const N: usize> Output<'a, N> {
             }
         }
     }
+
+    /// End the output at an observer's stop `(ts, xs)` inside the accepted step `piece`:
+    /// the requested times up to `ts` (none after), then `(ts, xs)` unless already there.
+    pub(crate) fn stop(&mut self, ts: f64, xs: &SVector<f64, N>, piece: &DenseStep<N>) {
+        if let Some(times) = self.times {
+            while self.next < times.len() && (times[self.next] - ts) * self.dir <= 0.0 {
+                let tk = times[self.next];
+                self.t.push(tk);
+                self.x.push(if tk == ts { *xs } else { piece.eval(tk) });
+                self.next += 1;
+            }
+        }
+        push_stop_point(&mut self.t, &mut self.x, ts, xs);
+    }
 }
 
 #[cfg(test)]
@@ -528,33 +394,6 @@ mod tests {
         assert_eq!(matlab_eps(5.0), 2f64.powi(-50));
         assert_eq!(matlab_eps(-5.0), 2f64.powi(-50));
         assert!(matlab_eps(f64::INFINITY).is_nan());
-    }
-
-    #[test]
-    fn dense_output_finds_steps_and_rejects_outside() {
-        // Two linear "Rodas" steps of y = t: y_old, y_new, r3 = r4 = 0.
-        let z = Vector1::zeros();
-        let mut d = DenseOutput::<1>::new();
-        d.push(DenseStep::new(
-            0.0,
-            1.0,
-            Interpolant::Rodas,
-            [Vector1::new(0.0), Vector1::new(1.0), z, z, z, z, z],
-        ));
-        d.push(DenseStep::new(
-            1.0,
-            2.0,
-            Interpolant::Rodas,
-            [Vector1::new(1.0), Vector1::new(3.0), z, z, z, z, z],
-        ));
-        assert_eq!(d.breakpoints(), vec![0.0, 1.0, 3.0]);
-        assert_eq!(d.step_index(0.5), Some(0));
-        assert_eq!(d.step_index(1.0), Some(0));
-        assert_eq!(d.step_index(2.0), Some(1));
-        assert_eq!(d.eval(2.0).unwrap()[0], 2.0);
-        assert!(d.eval(-0.1).is_none());
-        assert!(d.eval(3.1).is_none());
-        assert!(d.eval(f64::NAN).is_none());
     }
 
     #[test]

@@ -11,6 +11,15 @@ pub trait OdeSystem<const N: usize> {
     fn rhs(&self, t: f64, x: &SVector<f64, N>) -> SVector<f64, N>;
     /// `∂f/∂x` at `(t, x)`. Stiff solvers call it; explicit solvers never do.
     fn jacobian(&self, t: f64, x: &SVector<f64, N>) -> SMatrix<f64, N, N>;
+    /// The exact `∂f/∂t` at `(t, x)`, if the system knows it (e.g. `f_u·u̇(t)` from an
+    /// input signal's derivative). [`rodas`](crate::rodas()) uses it where it would
+    /// otherwise spend one right-hand-side evaluation per step on a forward difference.
+    /// Default `None`: not known.
+    #[inline]
+    fn time_derivative(&self, t: f64, x: &SVector<f64, N>) -> Option<SVector<f64, N>> {
+        let _ = (t, x);
+        None
+    }
 }
 
 /// An [`OdeSystem`] from two closures (handy for reference problems).

@@ -187,7 +187,7 @@ pub fn dopri5_observed<S: OdeSystem<N>, O: StepObserver<N>, const N: usize>(
     let mut t = t0;
     let mut y = x0;
     let mut out = Output::new(opts.times.as_deref(), t0, &x0, dir);
-    let mut dense = opts.dense_output.then(DenseOutput::new);
+    let mut dense = opts.dense_output.then(DenseOutput::for_run);
     let need_piece = opts.dense_output || opts.times.is_some();
     let mut stopped = None;
 

@@ -26,6 +26,7 @@ pub struct Lu<const N: usize> {
 impl<const N: usize> Lu<N> {
     /// Factorise `a`; `None` if a pivot is zero or not finite (the matrix is singular to
     /// working precision, or contains NaN/inf).
+    #[inline]
     pub fn factor(mut a: SMatrix<f64, N, N>) -> Option<Self> {
         let mut perm: [usize; N] = core::array::from_fn(|i| i);
         for k in 0..N {
@@ -61,6 +62,7 @@ impl<const N: usize> Lu<N> {
     }
 
     /// Solve `A x = b`.
+    #[inline]
     pub fn solve(&self, b: &SVector<f64, N>) -> SVector<f64, N> {
         let mut x = SVector::<f64, N>::from_fn(|i, _| b[self.perm[i]]);
         for i in 0..N {
@@ -87,6 +89,7 @@ pub const STACK_LU_MAX: usize = 32;
 
 /// The shifted matrix `d·I − J` (with `d = 1/(γh)`, the iteration matrix of a Rosenbrock
 /// step), on the stack.
+#[inline]
 pub(crate) fn shifted<const N: usize>(jac: &SMatrix<f64, N, N>, d: f64) -> SMatrix<f64, N, N> {
     let mut m = -jac;
     for i in 0..N {
@@ -101,6 +104,7 @@ pub(crate) trait Solve<const N: usize> {
 }
 
 impl<const N: usize> Solve<N> for Lu<N> {
+    #[inline]
     fn solve(&self, b: &SVector<f64, N>) -> SVector<f64, N> {
         Lu::solve(self, b)
     }

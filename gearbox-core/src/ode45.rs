@@ -184,7 +184,7 @@ pub fn ode45_observed<S: OdeSystem<N>, O: StepObserver<N>, const N: usize>(
     let mut yout = Vec::with_capacity(cap);
     tout.push(t0);
     yout.push(x0);
-    let mut dense = opts.dense_output.then(DenseOutput::new);
+    let mut dense = opts.dense_output.then(DenseOutput::for_run);
 
     /* Initial step. */
     let pow = 1.0 / 5.0;

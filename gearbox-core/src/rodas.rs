@@ -297,9 +297,9 @@ pub fn rodas<S: OdeSystem<N>, const N: usize>(
 /// the solution ends there ([`Solution::stopped`] is `Some(t*)`): requested
 /// [`times`](RodasOptions::times) after `t*` are not produced, `(t*, x(t*))` is the last
 /// output point (from the interpolant, or the step's end state if `t*` is the step's end),
-/// and the dense output, if asked for, ends at `t*`. The step is shown before `f(t1, y1)` is
-/// evaluated, so a stopped run does not spend that evaluation; the step cut short counts in
-/// [`Stats::steps`](crate::Stats::steps).
+/// and the dense output, if asked for, ends at `t*`. The step cut short counts in
+/// [`Stats::steps`](crate::Stats::steps), and so does the evaluation `f(t1, y1)`, made before
+/// the step is shown.
 ///
 /// # Errors
 /// As [`rodas`]; also [`SolveError::InvalidInput`] if the observer stops at `t = NaN`.
@@ -340,7 +340,7 @@ pub fn rodas_observed<S: OdeSystem<N>, O: StepObserver<N>, const N: usize>(
     let mut t = t0;
     let mut y = x0;
     let mut out = Output::new(opts.times.as_deref(), t0, &x0, dir);
-    let mut dense = opts.dense_output.then(DenseOutput::new);
+    let mut dense = opts.dense_output.then(DenseOutput::for_run);
     let need_piece = opts.dense_output || opts.times.is_some();
     let mut stopped = None;
 
@@ -427,6 +427,15 @@ pub fn rodas_observed<S: OdeSystem<N>, O: StepObserver<N>, const N: usize>(
                 h_acc = h;
                 err_acc = err.max(1e-2);
             }
+            let f_new = sys.rhs(t_new, &trial.y_new);
+            stats.rhs_evals += 1;
+            if !all_finite(&f_new) {
+                return Err(SolveError::NonFinite {
+                    t: t_new,
+                    steps: stats.steps,
+                });
+            }
+
             let mut piece = (need_piece || O::WANTS_STEPS).then(|| {
                 DenseStep::new(t, h, Interpolant::Rodas, trial.dense_coefficients(&y))
                     .ending_at(t_new)
@@ -442,15 +451,6 @@ pub fn rodas_observed<S: OdeSystem<N>, O: StepObserver<N>, const N: usize>(
                 stopped = Some(ts);
                 break;
             }
-            let f_new = sys.rhs(t_new, &trial.y_new);
-            stats.rhs_evals += 1;
-            if !all_finite(&f_new) {
-                return Err(SolveError::NonFinite {
-                    t: t_new,
-                    steps: stats.steps,
-                });
-            }
-
             out.step(t_new, &trial.y_new, piece.as_ref());
             if let (Some(d), Some(p)) = (dense.as_mut(), piece) {
                 d.push(p);

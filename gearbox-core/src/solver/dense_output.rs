@@ -146,6 +146,14 @@ impl<const N: usize> DenseOutput<N> {
         Self { steps: Vec::new() }
     }
 
+    /// An empty dense output with room for a typical run (128 steps), so that the solvers'
+    /// pushes do not regrow and copy it several times.
+    pub(crate) fn for_run() -> Self {
+        Self {
+            steps: Vec::with_capacity(128),
+        }
+    }
+
     /// Append the next accepted step (it must start where the previous one ended).
     pub fn push(&mut self, step: DenseStep<N>) {
         self.steps.push(step);

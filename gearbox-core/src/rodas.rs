@@ -30,25 +30,16 @@
 //!   rejection the next step may not grow.
 //! * **Continuous output** (the `d`-coefficients of RODAS, order 3):
 //!   `y(t + θh) = (1 − θ) y + θ (y₁ + (1 − θ)(r₃ + θ r₄))`.
-//! * **Time derivative**: our models are autonomous (`∂f/∂t = 0`); for a system that is not,
-//!   leave [`RodasOptions::autonomous`] `false` and `∂f/∂t` is approximated by the forward
-//!   difference of RODAS, `δ = sqrt(eps·max(1e-5, |t|))`, one extra evaluation per step.
-//!   For an autonomous system the difference is exactly zero.
+//! * **Time derivative** `∂f/∂t(t, y)`, once per step with the Jacobian: the exact one when
+//!   [`OdeSystem::time_derivative`] returns it; else the forward difference of RODAS,
+//!   `δ = sqrt(eps·max(1e-5, |t|))`, one extra evaluation per step (exactly zero for an
+//!   autonomous system); none at all with [`RodasOptions::autonomous`], which asserts
+//!   `∂f/∂t = 0`.
 //! * **Singular iteration matrix**: as RODAS does, `h` is halved and the factorisation
 //!   retried, at most five times in a row, then [`SolveError::SingularMatrix`].
 //!
-//! The LU factorisation is a small partial-pivoting Doolittle routine on `SMatrix` (the
-//! algorithm of nalgebra's `LU` and of Hairer's DEC). nalgebra's `LU` on a const-generic
-//! `SMatrix<f64, N, N>` requires the bound `Const<N>: DimMin<Const<N>, Output = Const<N>>`,
-//! which would leak into the signature of every generic caller; this one needs no bounds,
-//! allocates nothing, and reports a zero or non-finite pivot as singular.
-//!
-//! **Large systems.** Up to [`STACK_LU_MAX`] states the iteration matrix and its factors
-//! live on the stack ([`Lu`]). Above, they are built and factorised on the heap, row-major
-//! (`HeapLu`, the same operations in the same order, so the same factors): a step holds
-//! several `N × N` matrices, and at 399 states (a 200-lump chain) each is 1.3 MB, more
-//! than a thread's stack allows in an unoptimised build. The choice is made at
-//! monomorphisation (`if const`), so small systems run exactly the stack code.
+//! The iteration matrix is factorised by [`lu`](mod@crate::lu) (on the stack up to
+//! [`STACK_LU_MAX`] states, on the heap above).
 
 // Clippy: the Rodas4 coefficients are kept digit for digit as published in rodas.f.
 #![allow(clippy::excessive_precision)]
@@ -56,9 +47,11 @@
 use nalgebra::{SMatrix, SVector};
 
 use crate::OdeSystem;
+use crate::lu::{HeapLu, Solve, shifted};
+pub use crate::lu::{Lu, STACK_LU_MAX};
 use crate::solver::{
-    DenseOutput, DenseStep, Interpolant, Output, Solution, SolveError, all_finite,
-    check_step_option, rms_error_norm,
+    DenseOutput, DenseStep, Interpolant, NoObserver, Output, Solution, SolveError, StepObserver,
+    all_finite, check_step_option, cut_step, observe, rms_error_norm,
 };
 use crate::solver::{MAX_NONFINITE_TRIALS, Start, StartOptions, check_controller, start};
 
@@ -108,170 +101,6 @@ const DD32: f64 = 0.6087714651680015e+01;
 const DD33: f64 = 0.1643084320892478e+02;
 const DD34: f64 = 0.2476722511418386e+02;
 const DD35: f64 = -0.6594389125716872e+01;
-
-/// LU factorisation with partial pivoting, `P A = L U` (unit lower `L`), on the stack.
-#[derive(Clone, Copy, Debug)]
-pub struct Lu<const N: usize> {
-    lu: SMatrix<f64, N, N>,
-    perm: [usize; N],
-}
-
-impl<const N: usize> Lu<N> {
-    /// Factorise `a`; `None` if a pivot is zero or not finite (the matrix is singular to
-    /// working precision, or contains NaN/inf).
-    pub fn factor(mut a: SMatrix<f64, N, N>) -> Option<Self> {
-        let mut perm: [usize; N] = core::array::from_fn(|i| i);
-        for k in 0..N {
-            let mut p = k;
-            let mut big = a[(k, k)].abs();
-            for i in k + 1..N {
-                let v = a[(i, k)].abs();
-                if v > big || v.is_nan() {
-                    big = v;
-                    p = i;
-                }
-            }
-            if !(big > 0.0 && big.is_finite()) {
-                return None;
-            }
-            if p != k {
-                a.swap_rows(k, p);
-                perm.swap(k, p);
-            }
-            let pivot = a[(k, k)];
-            for i in k + 1..N {
-                let l = a[(i, k)] / pivot;
-                a[(i, k)] = l;
-                if l != 0.0 {
-                    for j in k + 1..N {
-                        let akj = a[(k, j)];
-                        a[(i, j)] -= l * akj;
-                    }
-                }
-            }
-        }
-        Some(Self { lu: a, perm })
-    }
-
-    /// Solve `A x = b`.
-    pub fn solve(&self, b: &SVector<f64, N>) -> SVector<f64, N> {
-        let mut x = SVector::<f64, N>::from_fn(|i, _| b[self.perm[i]]);
-        for i in 0..N {
-            let mut s = x[i];
-            for j in 0..i {
-                s -= self.lu[(i, j)] * x[j];
-            }
-            x[i] = s;
-        }
-        for i in (0..N).rev() {
-            let mut s = x[i];
-            for j in i + 1..N {
-                s -= self.lu[(i, j)] * x[j];
-            }
-            x[i] = s / self.lu[(i, i)];
-        }
-        x
-    }
-}
-
-/// Largest dimension whose iteration matrix is factorised on the stack ([`Lu`]); larger
-/// systems use a heap-allocated, row-major factorisation with the same arithmetic.
-pub const STACK_LU_MAX: usize = 32;
-
-/// What the stages need of a factorised iteration matrix.
-trait Solve<const N: usize> {
-    fn solve(&self, b: &SVector<f64, N>) -> SVector<f64, N>;
-}
-
-impl<const N: usize> Solve<N> for Lu<N> {
-    fn solve(&self, b: &SVector<f64, N>) -> SVector<f64, N> {
-        Lu::solve(self, b)
-    }
-}
-
-/// [`Lu`] of the iteration matrix `I/(γh) − J`, built and factorised on the heap, row-major
-/// (the row operations of the elimination run along contiguous memory). Same pivoting and
-/// the same operations in the same order as [`Lu::factor`], hence the same factors.
-struct HeapLu<const N: usize> {
-    /// Row-major `N × N`.
-    lu: Vec<f64>,
-    perm: Vec<usize>,
-}
-
-impl<const N: usize> HeapLu<N> {
-    /// Factorise `I/(γh) − J` (`None`: singular, as [`Lu::factor`]).
-    fn factor_iteration(jac: &SMatrix<f64, N, N>, h: f64) -> Option<Self> {
-        let d = 1.0 / (GAMMA * h);
-        let mut a = vec![0.0; N * N];
-        for i in 0..N {
-            for j in 0..N {
-                a[i * N + j] = -jac[(i, j)];
-            }
-            a[i * N + i] += d;
-        }
-        Self::factor(a)
-    }
-
-    /// Factorise the row-major matrix `a`.
-    fn factor(mut a: Vec<f64>) -> Option<Self> {
-        let mut perm: Vec<usize> = (0..N).collect();
-        for k in 0..N {
-            let mut p = k;
-            let mut big = a[k * N + k].abs();
-            for i in k + 1..N {
-                let v = a[i * N + k].abs();
-                if v > big || v.is_nan() {
-                    big = v;
-                    p = i;
-                }
-            }
-            if !(big > 0.0 && big.is_finite()) {
-                return None;
-            }
-            if p != k {
-                for j in 0..N {
-                    a.swap(k * N + j, p * N + j);
-                }
-                perm.swap(k, p);
-            }
-            let (upper, lower) = a.split_at_mut((k + 1) * N);
-            let row_k = &upper[k * N..];
-            let pivot = row_k[k];
-            for row_i in lower.chunks_exact_mut(N) {
-                let l = row_i[k] / pivot;
-                row_i[k] = l;
-                if l != 0.0 {
-                    for j in k + 1..N {
-                        row_i[j] -= l * row_k[j];
-                    }
-                }
-            }
-        }
-        Some(Self { lu: a, perm })
-    }
-}
-
-impl<const N: usize> Solve<N> for HeapLu<N> {
-    fn solve(&self, b: &SVector<f64, N>) -> SVector<f64, N> {
-        let lu = &self.lu;
-        let mut x = SVector::<f64, N>::from_fn(|i, _| b[self.perm[i]]);
-        for i in 0..N {
-            let mut s = x[i];
-            for j in 0..i {
-                s -= lu[i * N + j] * x[j];
-            }
-            x[i] = s;
-        }
-        for i in (0..N).rev() {
-            let mut s = x[i];
-            for j in i + 1..N {
-                s -= lu[i * N + j] * x[j];
-            }
-            x[i] = s / lu[i * N + i];
-        }
-        x
-    }
-}
 
 /// One Rodas4 step: the solution, the embedded error vector and the stage values.
 #[derive(Clone, Debug)]
@@ -329,12 +158,7 @@ fn stages<S: OdeSystem<N>, const N: usize>(
 
 /// The iteration matrix `I/(γh) − J`.
 fn iteration_matrix<const N: usize>(jac: &SMatrix<f64, N, N>, h: f64) -> SMatrix<f64, N, N> {
-    let mut m = -jac;
-    let d = 1.0 / (GAMMA * h);
-    for i in 0..N {
-        m[(i, i)] += d;
-    }
-    m
+    shifted(jac, 1.0 / (GAMMA * h))
 }
 
 /// Factorise `I/(γh) − J` (on the stack up to [`STACK_LU_MAX`] states, on the heap above)
@@ -353,7 +177,7 @@ fn attempt<S: OdeSystem<N>, const N: usize>(
         let lu = Lu::factor(iteration_matrix(jac, h))?;
         Some(stages(sys, t, y, f0, fx, &lu, h))
     } else {
-        let lu = HeapLu::<N>::factor_iteration(jac, h)?;
+        let lu = HeapLu::<N>::factor_shifted(jac, 1.0 / (GAMMA * h))?;
         Some(stages(sys, t, y, f0, fx, &lu, h))
     }
 }
@@ -397,8 +221,9 @@ pub struct RodasOptions {
     pub predictive: bool,
     /// Cap on step attempts (accepted plus rejected). Default `100_000`.
     pub max_steps: usize,
-    /// Assume `∂f/∂t = 0` and skip its finite-difference approximation. Default `false`
-    /// (one extra evaluation per step; exactly zero for autonomous systems anyway).
+    /// Assume `∂f/∂t = 0`: neither [`OdeSystem::time_derivative`] nor the finite difference
+    /// is used. Default `false` (the exact derivative if the system has one, else a forward
+    /// difference, one extra evaluation per step; exactly zero for autonomous systems anyway).
     pub autonomous: bool,
     /// Output times. Default `None`: `t0` and every accepted step. With `Some(times)`
     /// (monotone, inside `[t0, tf]`) the solution holds exactly these times, sampled from
@@ -454,12 +279,37 @@ impl RodasOptions {
 /// trial is retried with `h/10`);
 /// [`SolveError::StepSizeTooSmall`] when `0.1|h| ≤ eps·|t|`;
 /// [`SolveError::MaxSteps`] after [`RodasOptions::max_steps`] attempts.
+#[inline]
 pub fn rodas<S: OdeSystem<N>, const N: usize>(
     sys: &S,
     t0: f64,
     tf: f64,
     x0: SVector<f64, N>,
     opts: &RodasOptions,
+) -> Result<Solution<N>, SolveError> {
+    rodas_observed(sys, t0, tf, x0, opts, &mut NoObserver)
+}
+
+/// [`rodas`] showing every accepted step's continuous output to `observer`, which may end
+/// the run inside the step ([`StepControl::Stop`](crate::solver::StepControl::Stop)).
+///
+/// While the observer continues, the result is exactly [`rodas`]'s. When it stops at `t*`,
+/// the solution ends there ([`Solution::stopped`] is `Some(t*)`): requested
+/// [`times`](RodasOptions::times) after `t*` are not produced, `(t*, x(t*))` is the last
+/// output point (from the interpolant, or the step's end state if `t*` is the step's end),
+/// and the dense output, if asked for, ends at `t*`. The step cut short counts in
+/// [`Stats::steps`](crate::Stats::steps), and so does the evaluation `f(t1, y1)`, made before
+/// the step is shown.
+///
+/// # Errors
+/// As [`rodas`]; also [`SolveError::InvalidInput`] if the observer stops at `t = NaN`.
+pub fn rodas_observed<S: OdeSystem<N>, O: StepObserver<N>, const N: usize>(
+    sys: &S,
+    t0: f64,
+    tf: f64,
+    x0: SVector<f64, N>,
+    opts: &RodasOptions,
+    observer: &mut O,
 ) -> Result<Solution<N>, SolveError> {
     opts.check()?;
     let Start {
@@ -490,8 +340,9 @@ pub fn rodas<S: OdeSystem<N>, const N: usize>(
     let mut t = t0;
     let mut y = x0;
     let mut out = Output::new(opts.times.as_deref(), t0, &x0, dir);
-    let mut dense = opts.dense_output.then(DenseOutput::new);
+    let mut dense = opts.dense_output.then(DenseOutput::for_run);
     let need_piece = opts.dense_output || opts.times.is_some();
+    let mut stopped = None;
 
     let (mut reject, mut last) = (false, false);
     let (mut h_acc, mut err_acc) = (0.0_f64, 0.0_f64);
@@ -505,10 +356,15 @@ pub fn rodas<S: OdeSystem<N>, const N: usize>(
             jac = sys.jacobian(t, &y);
             stats.jacobian_evals += 1;
             if !opts.autonomous {
-                let delt = (uround * 1e-5_f64.max(t.abs())).sqrt();
-                let f1 = sys.rhs(t + delt, &y);
-                stats.rhs_evals += 1;
-                fx = Some((f1 - f0) / delt);
+                fx = Some(match sys.time_derivative(t, &y) {
+                    Some(exact) => exact,
+                    None => {
+                        let delt = (uround * 1e-5_f64.max(t.abs())).sqrt();
+                        let f1 = sys.rhs(t + delt, &y);
+                        stats.rhs_evals += 1;
+                        (f1 - f0) / delt
+                    }
+                });
             }
             need_jacobian = false;
         }
@@ -580,8 +436,21 @@ pub fn rodas<S: OdeSystem<N>, const N: usize>(
                 });
             }
 
-            let piece = need_piece
-                .then(|| DenseStep::new(t, h, Interpolant::Rodas, trial.dense_coefficients(&y)));
+            let mut piece = (need_piece || O::WANTS_STEPS).then(|| {
+                DenseStep::new(t, h, Interpolant::Rodas, trial.dense_coefficients(&y))
+                    .ending_at(t_new)
+            });
+            if let Some(ts) = observe(observer, piece.as_ref())?
+                && let Some(p) = piece.take()
+            {
+                let (p, xs) = cut_step(p, ts, t_new, &trial.y_new);
+                out.stop(ts, &xs, &p);
+                if let Some(d) = dense.as_mut() {
+                    d.push(p);
+                }
+                stopped = Some(ts);
+                break;
+            }
             out.step(t_new, &trial.y_new, piece.as_ref());
             if let (Some(d), Some(p)) = (dense.as_mut(), piece) {
                 d.push(p);
@@ -616,6 +485,7 @@ pub fn rodas<S: OdeSystem<N>, const N: usize>(
         x: out.x,
         stats,
         dense,
+        stopped,
     })
 }
 
@@ -625,6 +495,7 @@ mod tests {
     use crate::FnSystem;
     use crate::dopri5::{Dopri5Options, dopri5};
     use crate::reference_problems as rp;
+    use crate::solver::Stats;
     use nalgebra::{SMatrix, SVector, Vector1};
 
     /// The compliant-mesh tiltrotor, derived by hand: states
@@ -898,22 +769,64 @@ mod tests {
         }
     }
 
+    /// `y' = cos t`, `y(0) = 0` (exact `sin t`), with its exact `∂f/∂t = −sin t` (calls
+    /// counted) or, with `exact: false`, without (the default `None`).
+    struct Cosine {
+        exact: bool,
+        calls: std::cell::Cell<usize>,
+    }
+
+    impl OdeSystem<1> for Cosine {
+        fn rhs(&self, t: f64, _y: &Vector1<f64>) -> Vector1<f64> {
+            Vector1::new(t.cos())
+        }
+        fn jacobian(&self, _t: f64, _y: &Vector1<f64>) -> SMatrix<f64, 1, 1> {
+            SMatrix::zeros()
+        }
+        fn time_derivative(&self, t: f64, _y: &Vector1<f64>) -> Option<Vector1<f64>> {
+            self.calls.set(self.calls.get() + 1);
+            self.exact.then(|| Vector1::new(-t.sin()))
+        }
+    }
+
     #[test]
-    fn non_autonomous_time_derivative() {
-        // y' = cos t, y(0) = 0: exact sin t; needs ∂f/∂t.
-        let sys = FnSystem {
-            f: |t: f64, _y: &Vector1<f64>| Vector1::new(t.cos()),
-            jac: |_t: f64, _y: &Vector1<f64>| SMatrix::<f64, 1, 1>::zeros(),
+    fn non_autonomous_time_derivative_exact_or_by_difference() {
+        let run = |exact: bool, autonomous: bool| {
+            let sys = Cosine {
+                exact,
+                calls: Default::default(),
+            };
+            let opts = RodasOptions {
+                autonomous,
+                times: Some((0..=30).map(|i| 0.1 * i as f64).collect()),
+                ..RodasOptions::with_tolerances(1e-8, 1e-10)
+            };
+            let sol = rodas(&sys, 0.0, 3.0, Vector1::zeros(), &opts).unwrap();
+            (sol, sys.calls.get())
         };
-        let sol = rodas(
-            &sys,
-            0.0,
-            3.0,
-            Vector1::zeros(),
-            &RodasOptions::with_tolerances(1e-8, 1e-10),
-        )
-        .unwrap();
-        assert!((sol.last().unwrap()[0] - 3f64.sin()).abs() < 1e-6);
+        let (fd, fd_calls) = run(false, false);
+        let (ex, ex_calls) = run(true, false);
+        for sol in [&fd, &ex] {
+            assert!((sol.last().unwrap()[0] - 3f64.sin()).abs() < 1e-6);
+        }
+        // Asked once per Jacobian in both runs; only the difference spends an evaluation.
+        assert_eq!(fd_calls, fd.stats.jacobian_evals);
+        assert_eq!(ex_calls, ex.stats.jacobian_evals);
+        // What each run evaluated: f(t0), HINIT's trial, five stages per attempt, f(t1, y1)
+        // per accepted step, plus one per Jacobian for the forward difference only.
+        let fd_count = |s: &Stats| s.rhs_evals - (2 + 5 * (s.steps + s.rejected) + s.steps);
+        assert_eq!(fd_count(&fd.stats), fd.stats.jacobian_evals);
+        assert_eq!(fd_count(&ex.stats), 0);
+        // The difference is −sin t to about sqrt(eps): the same solution to well within
+        // the tolerance, and (here) the same number of accepted steps.
+        assert_eq!(ex.stats.steps, fd.stats.steps);
+        for ((t, a), b) in fd.t.iter().zip(&fd.x).zip(&ex.x) {
+            assert!((a - b).amax() < 1e-8, "t = {t}: {a} vs {b}");
+        }
+        // `autonomous: true` asks for neither (and is wrong here: ∂f/∂t is not 0).
+        let (au, au_calls) = run(true, true);
+        assert_eq!(au_calls, 0);
+        assert_eq!(fd_count(&au.stats), 0);
     }
 
     #[test]
@@ -939,45 +852,6 @@ mod tests {
             }
         }
         assert!(worst < 1e-5, "worst {worst:e}");
-    }
-
-    /// A deterministic, non-symmetric test Jacobian whose iteration matrix needs pivoting.
-    fn test_jacobian<const N: usize>() -> SMatrix<f64, N, N> {
-        let mut z: u64 = 0x2545_F491_4F6C_DD1D;
-        SMatrix::from_fn(|i, j| {
-            z ^= z << 13;
-            z ^= z >> 7;
-            z ^= z << 17;
-            let u = (z >> 11) as f64 / (1u64 << 53) as f64 - 0.5;
-            if i == j { 50.0 * u } else { 10.0 * u }
-        })
-    }
-
-    fn heap_equals_stack<const N: usize>() {
-        let jac = test_jacobian::<N>();
-        let b = SVector::<f64, N>::from_fn(|i, _| (i as f64 + 1.0).sin());
-        for h in [1e-3, 0.05, 1.0] {
-            let stack = Lu::factor(iteration_matrix(&jac, h)).unwrap();
-            let heap = HeapLu::<N>::factor_iteration(&jac, h).unwrap();
-            assert_eq!(stack.perm.to_vec(), heap.perm, "N = {N}, h = {h}");
-            for i in 0..N {
-                for j in 0..N {
-                    assert_eq!(stack.lu[(i, j)], heap.lu[i * N + j], "N = {N}, ({i}, {j})");
-                }
-            }
-            assert_eq!(Solve::solve(&stack, &b), Solve::solve(&heap, &b));
-        }
-    }
-
-    #[test]
-    fn heap_factorisation_equals_the_stack_one_exactly() {
-        heap_equals_stack::<5>();
-        heap_equals_stack::<40>();
-        // Singular on both paths: J = I/(γh) makes the iteration matrix zero.
-        let h = 0.5;
-        let jac = SMatrix::<f64, 40, 40>::identity() / (GAMMA * h);
-        assert!(HeapLu::<40>::factor_iteration(&jac, h).is_none());
-        assert!(Lu::factor(iteration_matrix(&jac, h)).is_none());
     }
 
     #[test]
@@ -1014,19 +888,6 @@ mod tests {
         };
         let p = (local(0.01) / local(0.005)).log2();
         assert!((4.5..5.5).contains(&p), "local order + 1 = {p}");
-    }
-
-    #[test]
-    fn lu_solves_and_detects_singularity() {
-        let a = SMatrix::<f64, 3, 3>::new(0.0, 2.0, 1.0, 1.0, 1.0, 0.0, 3.0, 0.0, 1.0);
-        let b = nalgebra::Vector3::new(1.0, 2.0, 3.0);
-        let x = Lu::factor(a).unwrap().solve(&b);
-        assert!((a * x - b).amax() < 1e-14);
-        let s = SMatrix::<f64, 3, 3>::new(1.0, 2.0, 3.0, 2.0, 4.0, 6.0, 0.0, 1.0, 1.0);
-        assert!(Lu::factor(s).is_none());
-        let mut n = a;
-        n[(1, 1)] = f64::NAN;
-        assert!(Lu::factor(n).is_none());
     }
 
     #[test]

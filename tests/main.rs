@@ -18,6 +18,7 @@ mod readme;
 mod report;
 mod robustness;
 mod simulate;
+mod switching;
 mod tiltrotor_equations;
 mod ui;
 mod verify;

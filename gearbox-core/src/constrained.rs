@@ -31,7 +31,10 @@ fn factor<D: DualNum<Primitive = f64> + Copy, const S: usize>(m: &mut [[D; S]; S
 }
 
 /// Solve with a factored matrix.
-fn solve<D: DualNum<Primitive = f64> + Copy, const S: usize>(lu: &[[D; S]; S], b: [D; S]) -> [D; S] {
+fn solve<D: DualNum<Primitive = f64> + Copy, const S: usize>(
+    lu: &[[D; S]; S],
+    b: [D; S],
+) -> [D; S] {
     let mut y = b;
     for r in 0..S {
         for c in 0..r {
@@ -140,12 +143,7 @@ mod tests {
         // J1 a1 = T − λ, J2 a2 = −L + λ, a1 = a2 (w = e1 − e2): a = (T − L)/(J1 + J2),
         // λ = (J2 T + J1 L)/(J1 + J2).
         let (j1, j2, t, l) = (0.25f64, 1.2f64, 40.0f64, 15.0f64);
-        let (a, lam) = constrained(
-            [[j1, 0.0], [0.0, j2]],
-            [t, -l],
-            [[1.0, -1.0]],
-            [true],
-        );
+        let (a, lam) = constrained([[j1, 0.0], [0.0, j2]], [t, -l], [[1.0, -1.0]], [true]);
         let acc = (t - l) / (j1 + j2);
         assert!((a[0] - acc).abs() < 1e-14 && (a[1] - acc).abs() < 1e-14);
         assert!((lam[0] - (j2 * t + j1 * l) / (j1 + j2)).abs() < 1e-13);
@@ -165,7 +163,10 @@ mod tests {
             assert!((ai - 1.0).abs() < 1e-14, "{a:?}");
         }
         // λ1 passes what J2 and J3 need (5), λ2 what J3 needs (3).
-        assert!((lam[0] - 5.0).abs() < 1e-13 && (lam[1] - 3.0).abs() < 1e-13, "{lam:?}");
+        assert!(
+            (lam[0] - 5.0).abs() < 1e-13 && (lam[1] - 3.0).abs() < 1e-13,
+            "{lam:?}"
+        );
         // The third row is their sum: with all three active the motion is the same.
         let (a, lam) = constrained(m, f, w, [true, true, true]);
         for ai in a {

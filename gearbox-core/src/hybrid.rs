@@ -20,8 +20,10 @@ use thiserror::Error;
 use crate::complementarity::{self, Exit, ModeError, ModeOptions};
 use crate::model::{Model, Phase, SwitchKind, SwitchMode, SwitchValues};
 use crate::signal::Signal;
-use crate::solver::{DenseOutput, DenseStep, Solution, SolveError, StepControl, StepObserver, Stats};
-use crate::{Dopri5Options, OdeSystem, Ode45Options, RodasOptions, derivatives};
+use crate::solver::{
+    DenseOutput, DenseStep, Solution, SolveError, Stats, StepControl, StepObserver,
+};
+use crate::{Dopri5Options, Ode45Options, OdeSystem, RodasOptions, derivatives};
 
 /// The most inputs a model may have in a simulation (they are held on the stack).
 pub const MAX_INPUTS: usize = 16;
@@ -450,7 +452,16 @@ pub fn simulate<M: Model<N>, const N: usize>(
     // The first mode: from the state, as if every element had just been declared.
     let (u, n) = u_at(&plant, t0);
     let natural = natural_mode(model, p, &x0.data.0[0], &u[..n]);
-    plant.mode = complementarity::decide(model, p, &x0.data.0[0], &u[..n], t0, &natural, None, &opts.modes)?;
+    plant.mode = complementarity::decide(
+        model,
+        p,
+        &x0.data.0[0],
+        &u[..n],
+        t0,
+        &natural,
+        None,
+        &opts.modes,
+    )?;
 
     let mut traj = Trajectory {
         t: Vec::new(),
@@ -503,8 +514,16 @@ pub fn simulate<M: Model<N>, const N: usize>(
         let exit = fired.filter(|(ts, _)| *ts == end).map(|(_, e)| e);
         let (u, n) = u_at(&plant, t);
         let before = plant.mode;
-        let after =
-            complementarity::decide(model, p, &x.data.0[0], &u[..n], t, &before, exit, &opts.modes)?;
+        let after = complementarity::decide(
+            model,
+            p,
+            &x.data.0[0],
+            &u[..n],
+            t,
+            &before,
+            exit,
+            &opts.modes,
+        )?;
         for i in 0..nsw {
             let (a, b) = (before.phase(i), after.phase(i));
             let drive = before.a_drives(i) != after.a_drives(i);

@@ -67,7 +67,10 @@ mod tests {
         // A steep, nearly flat-then-jumping function still converges (Illinois halving).
         let g = |t: f64| (t - 0.3).powi(3) * 1e6 - 1e-3;
         let t = illinois(|t| -g(t), 0.0, -g(0.0), 1.0, -g(1.0), 1e-13, 200);
-        assert!(g(t) >= 0.0 && (t - (0.3 + 1e-3f64.cbrt() / 100.0)).abs() < 1e-10, "{t}");
+        assert!(
+            g(t) >= 0.0 && (t - (0.3 + 1e-3f64.cbrt() / 100.0)).abs() < 1e-10,
+            "{t}"
+        );
         // A root at an end.
         assert_eq!(illinois(|t| t - 1.0, 0.0, -1.0, 1.0, 0.0, 1e-12, 10), 1.0);
     }

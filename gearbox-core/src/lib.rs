@@ -46,6 +46,7 @@
 //! ```
 
 pub mod block_solve;
+pub mod complementarity;
 pub mod constrained;
 pub mod derivatives;
 pub mod model;
@@ -55,6 +56,8 @@ pub mod system;
 // Solvers.
 pub mod dopri5;
 pub mod dormand_prince;
+pub mod hybrid;
+pub mod illinois;
 pub mod lu;
 pub mod ode45;
 pub mod reference_problems;
@@ -118,6 +121,12 @@ pub use model::{
 };
 pub use params::{ParamError, ParamInfo, ParamKind, ParamSet};
 pub use signal::{Signal, SignalError, Table};
+
+// --- switching and time ---
+pub use complementarity::{ModeError, ModeOptions};
+pub use hybrid::{
+    Event, EventKind, Method, SignalPlant, SimError, SimOptions, Trajectory, simulate,
+};
 pub use system::{FnSystem, OdeSystem, Plant};
 
 #[doc(no_inline)]
@@ -130,7 +139,6 @@ pub use num_dual;
 pub mod __private {
     pub use crate::block_solve::solve_spd;
     pub use crate::constrained::constrained;
-    pub use crate::switching::{natural_phase, switch_values_of};
     pub use crate::model::{
         Equations, Model, Phase, Power, Spring, Structure, SwitchInfo, SwitchKind, SwitchMode,
         SwitchValues, TrainInfo, VariantInfo, VariantVisitor,
@@ -138,6 +146,7 @@ pub mod __private {
     pub use crate::params::{
         ParamError, ParamInfo, ParamKind, ParamSet, check_expression, check_param,
     };
+    pub use crate::switching::{natural_phase, switch_values_of};
     pub use core::{
         clone::Clone, default::Default, fmt::Debug, marker::Copy, option::Option, result::Result,
         stringify,

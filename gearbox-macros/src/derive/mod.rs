@@ -288,7 +288,9 @@ fn derive_variant(
 impl Variant {
     /// Index of the switching element that is force element `e`'s backlash, if any.
     pub fn backlash_switch(&self, e: usize) -> Option<usize> {
-        self.switches.iter().position(|s| *s == SwitchRef::Backlash(e))
+        self.switches
+            .iter()
+            .position(|s| *s == SwitchRef::Backlash(e))
     }
 
     /// State index of coordinate `coord` of block `block`.

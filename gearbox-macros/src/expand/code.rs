@@ -180,7 +180,10 @@ pub fn law_sym(law: &crate::model::UserLaw, d: &Sym) -> Sym {
             quote!({ let #var: D = #dc; #body }),
             expr::text_substituted(&law.body, &var.to_string(), &format!("({text_d})")),
         ),
-        None => (body, expr::text(&quote::ToTokens::to_token_stream(&law.body))),
+        None => (
+            body,
+            expr::text(&quote::ToTokens::to_token_stream(&law.body)),
+        ),
     };
     Sym::Raw(text, code)
 }
@@ -274,7 +277,10 @@ pub fn forces(train: &Train, v: &Variant) -> Forces {
                 damper.clone().unwrap_or_else(Sym::zero).text()
             );
             rate.push(rname);
-            force.push(Sym::inlined(format!("__f{i}"), Sym::Raw(text, TokenStream::new())));
+            force.push(Sym::inlined(
+                format!("__f{i}"),
+                Sym::Raw(text, TokenStream::new()),
+            ));
             continue;
         }
         let fid = format_ident!("__f{}", i);
@@ -542,10 +548,18 @@ pub fn energy_power(train: &Train, v: &Variant) -> (Sym, Sym, Sym) {
 
 /// The power element `i` dissipates: its damper's `c·ḋ²`, a friction law's `f·ḋ`, a
 /// backlash contact's `(f − s)·ḋ` (all of its force but the spring's).
-fn continue_dissipation(train: &Train, e: &crate::model::Element, i: usize, dissipated: &mut Vec<Sym>) {
+fn continue_dissipation(
+    train: &Train,
+    e: &crate::model::Element,
+    i: usize,
+    dissipated: &mut Vec<Sym>,
+) {
     let rate = Sym::name(format!("__rate{i}"), "");
     if e.play.is_some() {
-        let f = Sym::sub(Sym::name(format!("__f{i}"), ""), Sym::name(format!("__sp{i}"), ""));
+        let f = Sym::sub(
+            Sym::name(format!("__f{i}"), ""),
+            Sym::name(format!("__sp{i}"), ""),
+        );
         dissipated.push(Sym::mul2(f, rate));
         return;
     }

@@ -119,7 +119,9 @@ pub fn switching(
 
     // Backlash contacts: their force is the element's (its phase chose the branch).
     for (c, sref) in v.switches.iter().enumerate().skip(nf) {
-        let SwitchRef::Backlash(e) = *sref else { continue };
+        let SwitchRef::Backlash(e) = *sref else {
+            continue;
+        };
         let el = &v.elements[e];
         let d = code::deflection_sym(v, e).unwrap_or_else(Sym::zero).code();
         let h = el
@@ -199,11 +201,14 @@ pub fn switching(
         );
         let rate: TokenStream = match *sref {
             SwitchRef::Friction(k) => {
-                let terms = v.in_states(train, &train.switches[k].w).into_iter().map(|(s, k)| {
-                    let o = ordinal(s);
-                    let kc = k.code();
-                    quote!(+ #kc * __acc[#o])
-                });
+                let terms = v
+                    .in_states(train, &train.switches[k].w)
+                    .into_iter()
+                    .map(|(s, k)| {
+                        let o = ordinal(s);
+                        let kc = k.code();
+                        quote!(+ #kc * __acc[#o])
+                    });
                 quote!(<D as ::core::convert::From<f64>>::from(0.0) #(#terms)*)
             }
             SwitchRef::Backlash(e) => {

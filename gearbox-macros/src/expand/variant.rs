@@ -164,7 +164,10 @@ pub fn variant(train: &Train, v: &Variant) -> TokenStream {
             #krate::__private::Power { input: #icode, dissipated: #dscode })
     };
     let (inherent, extra_items, rhs_body) = if !switched {
-        let torque_outputs = v.outputs.iter().any(|o| matches!(o, OutputExpr::Torque { .. }));
+        let torque_outputs = v
+            .outputs
+            .iter()
+            .any(|o| matches!(o, OutputExpr::Torque { .. }));
         let named_inputs = train.inputs.iter().enumerate().map(|(i, inp)| {
             let id = &inp.name;
             quote!(let #id: D = u[#i];)
@@ -172,12 +175,17 @@ pub fn variant(train: &Train, v: &Variant) -> TokenStream {
         let outs = v.outputs.iter().enumerate().map(|(i, o)| {
             let c = match o {
                 OutputExpr::Linear(s) => s.code(),
-                OutputExpr::Torque { coef, of: ForceRef::Element(e) } => {
+                OutputExpr::Torque {
+                    coef,
+                    of: ForceRef::Element(e),
+                } => {
                     let k = coef.code();
                     let id = quote::format_ident!("__f{}", e);
                     quote!(#k * #id)
                 }
-                OutputExpr::Torque { .. } => quote!(<D as ::core::convert::From<f64>>::from(f64::NAN)),
+                OutputExpr::Torque { .. } => {
+                    quote!(<D as ::core::convert::From<f64>>::from(f64::NAN))
+                }
             };
             quote!(#i => #c,)
         });
@@ -190,7 +198,11 @@ pub fn variant(train: &Train, v: &Variant) -> TokenStream {
                 }
             }
         });
-        (TokenStream::new(), items.unwrap_or_default(), quote!(#all #fcode #acode [#(#dcode),*]))
+        (
+            TokenStream::new(),
+            items.unwrap_or_default(),
+            quote!(#all #fcode #acode [#(#dcode),*]),
+        )
     } else {
         let sw = switching(train, v, &ty, &f, &all);
         (sw.inherent, sw.items, sw.rhs)

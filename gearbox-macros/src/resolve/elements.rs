@@ -10,8 +10,8 @@ use crate::ast::{self, Item, LinkKind, SetKind};
 use crate::ctxt::Ctxt;
 use crate::expr;
 use crate::model::{
-    Contribution, Direction, ElemKind, Element, Law, Need, Play, TreatedKind, Treated, Treatment,
-    Train, UserLaw,
+    Contribution, Direction, ElemKind, Element, Law, Need, Play, Train, Treated, TreatedKind,
+    Treatment, UserLaw,
 };
 use crate::sym::Sym;
 
@@ -307,14 +307,7 @@ fn contact_treatments(
                         );
                         continue;
                     }
-                    Some(spring(
-                        train,
-                        names,
-                        cx,
-                        &f,
-                        &format!("mesh `{name}`"),
-                        "m",
-                    ))
+                    Some(spring(train, names, cx, &f, &format!("mesh `{name}`"), "m"))
                 } else {
                     None
                 };
@@ -328,10 +321,7 @@ fn contact_treatments(
                         format!("contact damping of mesh `{name}`"),
                     )),
                     None if k == "slip" => {
-                        cx.error_at(
-                            fl.brace,
-                            format!("slipping mesh `{name}` has no `damping`"),
-                        );
+                        cx.error_at(fl.brace, format!("slipping mesh `{name}` has no `damping`"));
                         continue;
                     }
                     None => None,
@@ -391,7 +381,10 @@ pub(super) fn spring(
             &c.body,
             &known,
             &format!("{role} law of {what}"),
-            &format!("the law may use its argument `{var}` and the {}", names.param_hint()),
+            &format!(
+                "the law may use its argument `{var}` and the {}",
+                names.param_hint()
+            ),
         );
         Some(UserLaw {
             var: Some(var),
@@ -421,7 +414,10 @@ pub(super) fn spring(
         } else if matches!(e.value, Expr::Closure(_)) {
             out.energy = law_of(&e.value, "energy");
         } else {
-            cx.error_spanned_by(&e.value, "the energy is a law of the deflection: `energy: |d| 0.5 * k * d * d`");
+            cx.error_spanned_by(
+                &e.value,
+                "the energy is a law of the deflection: `energy: |d| 0.5 * k * d * d`",
+            );
         }
     }
     if let Some(e) = f.get("backlash") {

@@ -13,14 +13,18 @@ use gearbox::{
 use crate::common::assert_close;
 
 fn tight(method: &str) -> SimOptions {
+    with_tolerances(method, 1e-10, 1e-12)
+}
+
+fn with_tolerances(method: &str, rtol: f64, atol: f64) -> SimOptions {
     let method = match method {
         "ode45" => Method::Ode45(Ode45Options {
-            rtol: 1e-10,
-            atol: 1e-12,
+            rtol,
+            atol,
             ..Ode45Options::default()
         }),
-        "stiff" => Method::Rodas(RodasOptions::with_tolerances(1e-10, 1e-12)),
-        _ => Method::Dopri5(Dopri5Options::with_tolerances(1e-10, 1e-12)),
+        "stiff" => Method::Rodas(RodasOptions::with_tolerances(rtol, atol)),
+        _ => Method::Dopri5(Dopri5Options::with_tolerances(rtol, atol)),
     };
     SimOptions {
         method,
@@ -66,5 +70,65 @@ fn clutch_locks_at_the_closed_form_time_and_transmits_the_shared_torque() {
         let torque = Pair.output_in(2, &v, &x.data.0[0], &[t_e], &mode);
         let shared = (p.j_l * t_e + p.j_e * p.t_l0) / (p.j_e + p.j_l);
         assert_close(torque, shared, 1e-12, shared, "transmitted torque");
+    }
+}
+
+gearbox::gear_train! {
+    /// An inertia on a torsional spring to ground with backlash, undamped.
+    pub train rattle {
+        param j = 0.05;
+        param k = 2000.0;
+        param b = 0.02;
+        input t;
+        body disc { inertia: j }
+        shaft spring: disc -> ground { stiffness: k, backlash: b }
+        torque t -> disc;
+        output angle = deflection(spring);
+    }
+}
+
+#[test]
+fn backlash_oscillator_has_the_piecewise_linear_period() {
+    use rattle::Default as Rattle;
+    assert_eq!(Rattle::STATES, ["speed(disc)", "deflection(spring)"]);
+    let p = rattle::Params::default();
+    let wn = (p.k / p.j).sqrt();
+    for amplitude in [0.011, 0.02, 0.1] {
+        // Released from rest at the amplitude A > b/2: a half sine in contact on each side
+        // and a free flight across the gap at the contact speed ωn (A − b/2) each way.
+        let period = 2.0 * std::f64::consts::PI / wn + 2.0 * p.b / (wn * (amplitude - p.b / 2.0));
+        for solver in ["dopri5", "stiff", "ode45"] {
+            let traj = simulate(
+                &Rattle,
+                &p.values(),
+                &[Signal::Constant(0.0)],
+                0.0,
+                3.2 * period,
+                SVector::from([0.0, amplitude]),
+                &with_tolerances(solver, 1e-13, 1e-15),
+            )
+            .unwrap();
+            let contacts: Vec<f64> = traj
+                .events
+                .iter()
+                .filter(|e| e.kind == EventKind::Contact && e.to == Phase::Forward)
+                .map(|e| e.t)
+                .collect();
+            assert!(contacts.len() >= 3, "{solver} A = {amplitude}: {:?}", traj.events);
+            for w in contacts.windows(2) {
+                assert_close(
+                    w[1] - w[0],
+                    period,
+                    1e-9,
+                    period,
+                    &format!("{solver}, A = {amplitude}: backlash period"),
+                );
+            }
+            // Undamped: the energy is kept (the contact releases where the spring is unloaded).
+            let e0 = Rattle.energy(&p.values(), &[0.0, amplitude]);
+            let x = traj.x.last().unwrap();
+            let e1 = Rattle.energy(&p.values(), &x.data.0[0]);
+            assert_close(e1, e0, 1e-8, e0, "energy");
+        }
     }
 }

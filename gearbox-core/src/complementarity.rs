@@ -66,7 +66,8 @@ pub struct Exit {
 /// Two guard slots per element: the mode lasts while every guard is `≥ 0`; an unused slot
 /// is `+∞`. For a clutch: sliding forward `[slip, holding]`, backward `[−slip, holding]`,
 /// stuck `[upper − torque, torque − lower]`, free `[−holding, ∞]`; a freewheel: overrunning
-/// `[−slip, ∞]`, locked `[torque − lower, ∞]`.
+/// `[−slip, ∞]`, locked `[torque − lower, ∞]`; a backlash (slip = deflection d, h half the
+/// play): in contact forward `[d − h, ∞]`, backward `[−h − d, ∞]`, in the gap `[h − d, h + d]`.
 pub fn guards(kind: SwitchKind, phase: Phase, v: &SwitchValues) -> [f64; 2] {
     let inf = f64::INFINITY;
     match (kind, phase) {
@@ -76,7 +77,10 @@ pub fn guards(kind: SwitchKind, phase: Phase, v: &SwitchValues) -> [f64; 2] {
         (SwitchKind::Clutch, Phase::Free) => [-v.upper, inf],
         (SwitchKind::Freewheel, Phase::Backward) => [-v.slip, inf],
         (SwitchKind::Freewheel, _) => [v.force - v.lower, inf],
-        (SwitchKind::Lossy | SwitchKind::Backlash, _) => [inf, inf],
+        (SwitchKind::Backlash, Phase::Forward) => [v.slip - v.half_gap, inf],
+        (SwitchKind::Backlash, Phase::Backward) => [-v.half_gap - v.slip, inf],
+        (SwitchKind::Backlash, _) => [v.half_gap - v.slip, v.half_gap + v.slip],
+        (SwitchKind::Lossy, _) => [inf, inf],
     }
 }
 
@@ -109,7 +113,23 @@ fn candidates(
         SwitchKind::Clutch => vec![Stuck, Forward, Backward],
         SwitchKind::Freewheel if v.slip < -zero => vec![Backward],
         SwitchKind::Freewheel => vec![Stuck, Backward],
-        SwitchKind::Lossy | SwitchKind::Backlash => vec![previous],
+        SwitchKind::Backlash => {
+            let h = v.half_gap;
+            let d = v.slip;
+            match (exit, previous) {
+                (Some(0), Free) => vec![Forward],
+                (Some(1), Free) => vec![Backward],
+                (Some(_), _) => vec![Free],
+                _ if d > h + zero => vec![Forward],
+                _ if d < -h - zero => vec![Backward],
+                _ if d.abs() < h - zero => vec![Free],
+                // At the edge of the gap: the direction of motion decides.
+                _ if d > 0.0 && v.slip_rate > 0.0 => vec![Forward],
+                _ if d < 0.0 && v.slip_rate < 0.0 => vec![Backward],
+                _ => vec![Free],
+            }
+        }
+        SwitchKind::Lossy => vec![previous],
     };
     if let Some(slot) = exit {
         // The phase whose guard fired is left; a stuck clutch breaks away in the direction

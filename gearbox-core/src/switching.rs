@@ -26,11 +26,23 @@ pub fn natural_phase(kind: SwitchKind, slip: f64, kinetic: f64, holding: f64) ->
                 Phase::Stuck
             }
         }
-        SwitchKind::Lossy | SwitchKind::Backlash => {
-            if slip >= 0.0 {
+        SwitchKind::Backlash => {
+            // `holding` is the half gap.
+            if slip > holding {
                 Phase::Forward
-            } else {
+            } else if slip < -holding {
                 Phase::Backward
+            } else {
+                Phase::Free
+            }
+        }
+        SwitchKind::Lossy => {
+            if slip > 0.0 {
+                Phase::Forward
+            } else if slip < 0.0 {
+                Phase::Backward
+            } else {
+                Phase::Stuck
             }
         }
     }
@@ -40,10 +52,11 @@ pub fn natural_phase(kind: SwitchKind, slip: f64, kinetic: f64, holding: f64) ->
 /// `[slip, slip rate, force, kinetic, holding]`.
 pub fn switch_values_of(kind: SwitchKind, v: [f64; 5]) -> SwitchValues {
     let [slip, slip_rate, force, kinetic, holding] = v;
-    let (lower, upper, engaged) = match kind {
-        SwitchKind::Clutch => (-holding, holding, holding > 0.0),
-        SwitchKind::Freewheel => (-holding, f64::INFINITY, true),
-        SwitchKind::Lossy | SwitchKind::Backlash => (f64::NEG_INFINITY, f64::INFINITY, true),
+    let (lower, upper, engaged, half_gap) = match kind {
+        SwitchKind::Clutch => (-holding, holding, holding > 0.0, 0.0),
+        SwitchKind::Freewheel => (-holding, f64::INFINITY, true, 0.0),
+        SwitchKind::Backlash => (f64::NEG_INFINITY, f64::INFINITY, true, holding),
+        SwitchKind::Lossy => (f64::NEG_INFINITY, f64::INFINITY, true, 0.0),
     };
     SwitchValues {
         slip,
@@ -54,6 +67,6 @@ pub fn switch_values_of(kind: SwitchKind, v: [f64; 5]) -> SwitchValues {
         upper,
         engaged,
         drive: 0.0,
-        half_gap: 0.0,
+        half_gap,
     }
 }

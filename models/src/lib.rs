@@ -8,9 +8,11 @@
 //! * [`driveline`]: a rear-wheel-drive car in one gear with an `open` or `locked`
 //!   differential;
 //! * [`clutch_pair`]: an engine and a load joined by a friction clutch with stick–slip;
+//! * [`backlash_pair`]: a gear pair whose compliant mesh has backlash;
 //! * [`shaft10`], [`shaft50`], [`shaft200`]: a motor, a flexible shaft discretised into 10,
 //!   50 or 200 lumped inertias (`chain`), and a rotor.
 
+mod backlash_pair_train;
 mod chain_train;
 mod clutch_pair_train;
 mod driveline_train;
@@ -19,6 +21,7 @@ mod planetary_train;
 mod tiltrotor_train;
 mod two_stage_train;
 
+pub use backlash_pair_train::backlash_pair;
 pub use chain_train::{shaft10, shaft50, shaft200};
 pub use clutch_pair_train::clutch_pair;
 pub use driveline_train::driveline;
@@ -37,6 +40,7 @@ pub const TRAINS: &[TrainInfo] = &[
     planetary::INFO,
     driveline::INFO,
     clutch_pair::INFO,
+    backlash_pair::INFO,
     shaft10::INFO,
     shaft50::INFO,
     shaft200::INFO,
@@ -92,6 +96,7 @@ pub fn visit<V: VariantVisitor>(
         "planetary" => planetary::visit(v, visitor),
         "driveline" => driveline::visit(v, visitor),
         "clutch_pair" => clutch_pair::visit(v, visitor),
+        "backlash_pair" => backlash_pair::visit(v, visitor),
         "shaft10" => shaft10::visit(v, visitor),
         "shaft50" => shaft50::visit(v, visitor),
         "shaft200" => shaft200::visit(v, visitor),

@@ -114,7 +114,11 @@ fn backlash_oscillator_has_the_piecewise_linear_period() {
                 .filter(|e| e.kind == EventKind::Contact && e.to == Phase::Forward)
                 .map(|e| e.t)
                 .collect();
-            assert!(contacts.len() >= 3, "{solver} A = {amplitude}: {:?}", traj.events);
+            assert!(
+                contacts.len() >= 3,
+                "{solver} A = {amplitude}: {:?}",
+                traj.events
+            );
             for w in contacts.windows(2) {
                 assert_close(
                     w[1] - w[0],
@@ -129,6 +133,42 @@ fn backlash_oscillator_has_the_piecewise_linear_period() {
             let x = traj.x.last().unwrap();
             let e1 = Rattle.energy(&p.values(), &x.data.0[0]);
             assert_close(e1, e0, 1e-8, e0, "energy");
+        }
+    }
+}
+
+#[test]
+fn lossy_pair_steady_speeds_and_time_constants_in_both_directions() {
+    use gearbox::models::lossy_pair::{self, Lossy};
+    let p = lossy_pair::Params::default();
+    let rho = p.r_a / p.r_b;
+    // Rolling with gear a driving, the cut mesh passes η_f of its torque:
+    // (η J_a + J_b ρ²) ν̇ = η (t_a − c_a ν) + ρ t_b − c_b ρ² ν, and gear b driving
+    // (η = 1/η_b) the same with ((1/η_b) J_a + J_b ρ²): the efficiency also scales the
+    // reflected inertia of the driving side.
+    for (t_a, t_b, eta) in [(2.0, 0.0, p.eta_f), (0.0, 8.0, 1.0 / p.eta_b)] {
+        let m = eta * p.j_a + p.j_b * rho * rho;
+        let c = eta * p.c_a + p.c_b * rho * rho;
+        let w_ss = (eta * t_a + rho * t_b) / c;
+        let tau = m / c;
+        let traj = simulate(
+            &Lossy,
+            &p.values(),
+            &[Signal::Constant(t_a), Signal::Constant(t_b)],
+            0.0,
+            3.0,
+            SVector::zeros(),
+            &tight("dopri5"),
+        )
+        .unwrap();
+        // No switch after the start: it rolls forward all along.
+        assert!(traj.events.is_empty(), "{:?}", traj.events);
+        let mode = traj.mode_at(0);
+        assert_eq!(mode.phase(0), Phase::Forward);
+        assert_eq!(mode.a_drives(0), t_a > 0.0);
+        for (t, x) in traj.t.iter().zip(&traj.x) {
+            let exact = w_ss * (1.0 - (-t / tau).exp());
+            assert_close(x[0], exact, 1e-8, w_ss, "speed of gear a");
         }
     }
 }

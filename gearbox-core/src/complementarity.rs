@@ -67,9 +67,19 @@ pub struct Exit {
 /// is `+∞`. For a clutch: sliding forward `[slip, holding]`, backward `[−slip, holding]`,
 /// stuck `[upper − torque, torque − lower]`, free `[−holding, ∞]`; a freewheel: overrunning
 /// `[−slip, ∞]`, locked `[torque − lower, ∞]`; a backlash (slip = deflection d, h half the
-/// play): in contact forward `[d − h, ∞]`, backward `[−h − d, ∞]`, in the gap `[h − d, h + d]`.
-pub fn guards(kind: SwitchKind, phase: Phase, v: &SwitchValues) -> [f64; 2] {
+/// play): in contact forward `[d − h, ∞]`, backward `[−h − d, ∞]`, in the gap `[h − d, h + d]`;
+/// a lossy mesh rolling forward `[slip, ±T]` (the torque gear a receives keeps the sign that
+/// says which side drives), backward `[−slip, ∓T]`, stuck as a clutch.
+pub fn guards(kind: SwitchKind, phase: Phase, a_drives: bool, v: &SwitchValues) -> [f64; 2] {
     let inf = f64::INFINITY;
+    // Lossy mesh rolling: the slip keeps its sign, and so does the power flow.
+    let drive = |dir: f64| {
+        if a_drives {
+            v.drive * dir
+        } else {
+            -v.drive * dir
+        }
+    };
     match (kind, phase) {
         (SwitchKind::Clutch, Phase::Forward) => [v.slip, v.upper],
         (SwitchKind::Clutch, Phase::Backward) => [-v.slip, v.upper],
@@ -80,7 +90,9 @@ pub fn guards(kind: SwitchKind, phase: Phase, v: &SwitchValues) -> [f64; 2] {
         (SwitchKind::Backlash, Phase::Forward) => [v.slip - v.half_gap, inf],
         (SwitchKind::Backlash, Phase::Backward) => [-v.half_gap - v.slip, inf],
         (SwitchKind::Backlash, _) => [v.half_gap - v.slip, v.half_gap + v.slip],
-        (SwitchKind::Lossy, _) => [inf, inf],
+        (SwitchKind::Lossy, Phase::Forward) => [v.slip, drive(1.0)],
+        (SwitchKind::Lossy, Phase::Backward) => [-v.slip, drive(-1.0)],
+        (SwitchKind::Lossy, _) => [v.upper - v.force, v.force - v.lower],
     }
 }
 
@@ -97,26 +109,31 @@ fn values<M: Model<N>, const N: usize>(
     out
 }
 
+/// A candidate: a phase and, for a lossy mesh, whether gear `a` drives.
+type Candidate = (Phase, bool);
+
 /// The candidate phases of one element, most preferred first.
 fn candidates(
     kind: SwitchKind,
     v: &SwitchValues,
-    previous: Phase,
+    previous: Candidate,
     exit: Option<usize>,
     zero: f64,
-) -> Vec<Phase> {
+) -> Vec<Candidate> {
     use Phase::*;
-    let mut c: Vec<Phase> = match kind {
-        SwitchKind::Clutch if !v.engaged => vec![Free],
-        SwitchKind::Clutch if v.slip > zero => vec![Forward],
-        SwitchKind::Clutch if v.slip < -zero => vec![Backward],
-        SwitchKind::Clutch => vec![Stuck, Forward, Backward],
-        SwitchKind::Freewheel if v.slip < -zero => vec![Backward],
-        SwitchKind::Freewheel => vec![Stuck, Backward],
+    let keep = previous.1;
+    let plain = |p: Vec<Phase>| -> Vec<Candidate> { p.into_iter().map(|p| (p, keep)).collect() };
+    let mut c: Vec<Candidate> = match kind {
+        SwitchKind::Clutch if !v.engaged => plain(vec![Free]),
+        SwitchKind::Clutch if v.slip > zero => plain(vec![Forward]),
+        SwitchKind::Clutch if v.slip < -zero => plain(vec![Backward]),
+        SwitchKind::Clutch => plain(vec![Stuck, Forward, Backward]),
+        SwitchKind::Freewheel if v.slip < -zero => plain(vec![Backward]),
+        SwitchKind::Freewheel => plain(vec![Stuck, Backward]),
         SwitchKind::Backlash => {
             let h = v.half_gap;
             let d = v.slip;
-            match (exit, previous) {
+            plain(match (exit, previous.0) {
                 (Some(0), Free) => vec![Forward],
                 (Some(1), Free) => vec![Backward],
                 (Some(_), _) => vec![Free],
@@ -127,33 +144,68 @@ fn candidates(
                 _ if d > 0.0 && v.slip_rate > 0.0 => vec![Forward],
                 _ if d < 0.0 && v.slip_rate < 0.0 => vec![Backward],
                 _ => vec![Free],
-            }
+            })
         }
-        SwitchKind::Lossy => vec![previous],
+        SwitchKind::Lossy if v.slip > zero => vec![(Forward, keep), (Forward, !keep)],
+        SwitchKind::Lossy if v.slip < -zero => vec![(Backward, keep), (Backward, !keep)],
+        SwitchKind::Lossy => vec![
+            (Stuck, keep),
+            (Forward, true),
+            (Forward, false),
+            (Backward, true),
+            (Backward, false),
+        ],
     };
-    if let Some(slot) = exit {
-        // The phase whose guard fired is left; a stuck clutch breaks away in the direction
+    if let Some(slot) = exit
+        && kind != SwitchKind::Backlash
+    {
+        // The phase whose guard fired is left; a stuck element breaks away in the direction
         // of the limit it reached.
-        let leave = match (previous, slot) {
-            (Stuck, 0) if kind == SwitchKind::Clutch => vec![Stuck, Backward],
-            (Stuck, 1) if kind == SwitchKind::Clutch => vec![Stuck, Forward],
-            (Stuck, _) => vec![Stuck],
-            (Forward | Backward, 0) => vec![previous],
-            _ => Vec::new(),
+        // A locked freewheel's one guard is its lower limit (slot 1 of a clutch's pair).
+        let slot = if kind == SwitchKind::Freewheel && previous.0 == Stuck {
+            1
+        } else {
+            slot
         };
-        if c.len() > 1 {
-            c.retain(|p| !leave.contains(p));
+        let leave = |x: &Candidate| match (previous.0, slot) {
+            (Stuck, 0) => x.0 == Stuck || x.0 == Backward,
+            (Stuck, _) => x.0 == Stuck || x.0 == Forward,
+            (Forward | Backward, 0) => x.0 == previous.0,
+            // A lossy mesh's power flow reversed: the other side drives now.
+            (Forward | Backward, _) if kind == SwitchKind::Lossy => *x == previous,
+            _ => false,
+        };
+        if c.iter().any(|x| !leave(x)) {
+            c.retain(|x| !leave(x));
         }
     }
-    // The previous phase first, if it is still a candidate.
-    if let Some(i) = c.iter().position(|p| *p == previous) {
+    // The previous choice first, if it is still a candidate.
+    if let Some(i) = c.iter().position(|x| *x == previous) {
         c[..=i].rotate_right(1);
     }
     c
 }
 
-/// Whether element `i` is consistent in its phase (for elements that were undecided).
-fn consistent(phase: Phase, v: &SwitchValues, tol: f64) -> bool {
+/// Whether an element is consistent in its phase (for elements that were undecided).
+fn consistent(kind: SwitchKind, choice: Candidate, v: &SwitchValues, zero: f64, tol: f64) -> bool {
+    let (phase, a_drives) = choice;
+    let dir = match phase {
+        Phase::Forward => 1.0,
+        Phase::Backward => -1.0,
+        _ => 0.0,
+    };
+    if kind == SwitchKind::Lossy && dir != 0.0 {
+        // The side that drives is the one whose torque pushes along the motion (a torque of
+        // rounding size is either).
+        let slack = tol * v.drive.abs().max(v.force.abs()).max(1.0);
+        let drive_ok = if a_drives {
+            v.drive * dir >= -slack
+        } else {
+            v.drive * dir <= slack
+        };
+        let moving_ok = v.slip.abs() > zero || v.slip_rate * dir > 0.0;
+        return drive_ok && moving_ok;
+    }
     match phase {
         Phase::Stuck => {
             let band = if v.upper.is_finite() && v.lower.is_finite() {
@@ -189,23 +241,31 @@ pub fn decide<M: Model<N>, const N: usize>(
     let scale = 1.0 + x.iter().fold(0.0f64, |m, v| m.max(v.abs()));
     let zero = opts.slip_tol * scale;
     let v0 = values(model, p, x, u, previous);
-    let cands: Vec<Vec<Phase>> = (0..n)
+    let cands: Vec<Vec<Candidate>> = (0..n)
         .map(|i| {
             let e = exit.filter(|e| e.element == i).map(|e| e.slot);
-            candidates(M::SWITCHES[i].kind, &v0[i], previous.phase(i), e, zero)
+            let prev = (previous.phase(i), previous.a_drives(i));
+            candidates(M::SWITCHES[i].kind, &v0[i], prev, e, zero)
         })
         .collect();
     let undecided: Vec<usize> = (0..n).filter(|&i| cands[i].len() > 1).collect();
+    let set = |mode: &mut SwitchMode, i: usize, c: Candidate| {
+        mode.set_phase(i, c.0);
+        mode.set_a_drives(i, c.1);
+    };
     let mut base = *previous;
     for i in 0..n {
-        base.set_phase(i, cands[i][0]);
+        set(&mut base, i, cands[i][0]);
     }
     let check = |mode: &SwitchMode| -> bool {
         let v = values(model, p, x, u, mode);
         undecided
             .iter()
             .chain(exit.iter().map(|e| &e.element))
-            .all(|&i| consistent(mode.phase(i), &v[i], opts.force_tol))
+            .all(|&i| {
+                let choice = (mode.phase(i), mode.a_drives(i));
+                consistent(M::SWITCHES[i].kind, choice, &v[i], zero, opts.force_tol)
+            })
     };
     if undecided.is_empty() {
         return Ok(base);
@@ -229,7 +289,7 @@ pub fn decide<M: Model<N>, const N: usize>(
             let mut mode = base;
             let mut r = k;
             for (j, &i) in undecided.iter().enumerate() {
-                mode.set_phase(i, cands[i][r % sizes[j]]);
+                set(&mut mode, i, cands[i][r % sizes[j]]);
                 r /= sizes[j];
             }
             if check(&mode) {
@@ -247,7 +307,10 @@ pub fn decide<M: Model<N>, const N: usize>(
             let worst = undecided
                 .iter()
                 .copied()
-                .filter(|&i| !consistent(mode.phase(i), &v[i], opts.force_tol))
+                .filter(|&i| {
+                    let choice = (mode.phase(i), mode.a_drives(i));
+                    !consistent(M::SWITCHES[i].kind, choice, &v[i], zero, opts.force_tol)
+                })
                 .max_by(|&a, &b| violation(&v[a]).total_cmp(&violation(&v[b])));
             let Some(i) = worst else { break };
             let next = match mode.phase(i) {
@@ -255,10 +318,10 @@ pub fn decide<M: Model<N>, const N: usize>(
                 Phase::Stuck => Phase::Backward,
                 _ => Phase::Stuck,
             };
-            if !cands[i].contains(&next) {
+            let Some(&choice) = cands[i].iter().find(|c| c.0 == next) else {
                 break;
-            }
-            mode.set_phase(i, next);
+            };
+            set(&mut mode, i, choice);
         }
     }
     Err(ModeError {

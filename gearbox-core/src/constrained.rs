@@ -1,14 +1,15 @@
-//! The accelerations of a mode with stuck elements: `M a = F − Wᵀλ` with `W a = 0` for the
+//! The accelerations of a mode with stuck elements: `M a = F − Hᵀλ` with `G a = 0` for the
 //! rows of the stuck elements (DESIGN §9.3), generic over the dual type so that the
-//! Jacobian of a mode is exact.
+//! Jacobian of a mode is exact. `G` is the rows of the stuck elements' slips; `H` is the
+//! same but where a lossy mesh passes a torque on with its efficiency (`H = G` otherwise).
 //!
 //! By the Schur complement (the "Delassus" matrix of contact mechanics; Pfeiffer & Glocker,
 //! *Multibody Dynamics with Unilateral Contacts*, 1996, ch. 5): with `a₀ = M⁻¹F` and
-//! `Y = M⁻¹Wᵀ`, the multipliers solve `(W Y) λ = W a₀` and `a = a₀ − Y λ`. `M` is symmetric
-//! positive definite (Gaussian elimination without pivoting); `W Y` is solved with partial
-//! pivoting, and a row that is a combination of the others (two clutches that close a loop
-//! once both are stuck) gets no multiplier of its own: its share of the torque is carried
-//! by the rows it depends on.
+//! `Y = M⁻¹Hᵀ`, the multipliers solve `(G Y) λ = G a₀` and `a = a₀ − Y λ`. `M` is the block
+//! diagonal mass matrix (a lossy block's entry reduced by its loss), factored by Gaussian
+//! elimination without pivoting; `G Y` is solved with partial pivoting, and a row that is a
+//! combination of the others (two clutches that close a loop once both are stuck) gets no
+//! multiplier of its own: its share of the torque is carried by the rows it depends on.
 
 use num_dual::DualNum;
 
@@ -61,13 +62,15 @@ fn dot<D: DualNum<Primitive = f64> + Copy, const S: usize>(a: &[D; S], b: &[D; S
 }
 
 /// Accelerations `a` and multipliers `λ` (zero for inactive rows) of
-/// `M a = F − Wᵀλ`, `W a = 0` over the active rows of `w`.
+/// `M a = F − Hᵀλ`, `G a = 0` over the active rows of `g` and `h`.
 pub fn constrained<D: DualNum<Primitive = f64> + Copy, const S: usize, const C: usize>(
     mass: [[D; S]; S],
     force: [D; S],
-    w: [[D; S]; C],
+    g: [[D; S]; C],
+    h: [[D; S]; C],
     active: [bool; C],
 ) -> ([D; S], [D; C]) {
+    let w = g;
     let mut lu = mass;
     factor(&mut lu);
     let a0 = solve(&lu, force);
@@ -75,7 +78,7 @@ pub fn constrained<D: DualNum<Primitive = f64> + Copy, const S: usize, const C: 
     let mut y = [[zero; S]; C];
     for c in 0..C {
         if active[c] {
-            y[c] = solve(&lu, w[c]);
+            y[c] = solve(&lu, h[c]);
         }
     }
     // The Delassus system over the active rows, with partial pivoting.
@@ -148,7 +151,13 @@ mod tests {
         assert!((a[0] - acc).abs() < 1e-14 && (a[1] - acc).abs() < 1e-14);
         assert!((lam[0] - (j2 * t + j1 * l) / (j1 + j2)).abs() < 1e-13);
         // Inactive: the free accelerations.
-        let (a, lam) = constrained([[j1, 0.0], [0.0, j2]], [t, -l], [[1.0, -1.0]], [false]);
+        let (a, lam) = constrained(
+            [[j1, 0.0], [0.0, j2]],
+            [t, -l],
+            [[1.0, -1.0]],
+            [[1.0, -1.0]],
+            [false],
+        );
         assert_eq!((a[0], a[1], lam[0]), (t / j1, -l / j2, 0.0));
     }
 
@@ -158,7 +167,7 @@ mod tests {
         let m = [[1.0f64, 0.0, 0.0], [0.0, 2.0, 0.0], [0.0, 0.0, 3.0]];
         let f = [6.0, 0.0, 0.0];
         let w = [[1.0, -1.0, 0.0], [0.0, 1.0, -1.0], [1.0, 0.0, -1.0]];
-        let (a, lam) = constrained(m, f, w, [true, true, false]);
+        let (a, lam) = constrained(m, f, w, w, [true, true, false]);
         for ai in a {
             assert!((ai - 1.0).abs() < 1e-14, "{a:?}");
         }
@@ -168,7 +177,7 @@ mod tests {
             "{lam:?}"
         );
         // The third row is their sum: with all three active the motion is the same.
-        let (a, lam) = constrained(m, f, w, [true, true, true]);
+        let (a, lam) = constrained(m, f, w, w, [true, true, true]);
         for ai in a {
             assert!((ai - 1.0).abs() < 1e-13, "{a:?}");
         }

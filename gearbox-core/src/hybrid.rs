@@ -350,7 +350,9 @@ impl<M: Model<N>, const N: usize> Guards<'_, M, N> {
         );
         let mut g = Vec::with_capacity(2 * self.values.len());
         for (i, v) in self.values.iter().enumerate() {
-            let [a, b] = complementarity::guards(M::SWITCHES[i].kind, self.plant.mode.phase(i), v);
+            let mode = &self.plant.mode;
+            let [a, b] =
+                complementarity::guards(M::SWITCHES[i].kind, mode.phase(i), mode.a_drives(i), v);
             g.push(a);
             g.push(b);
         }

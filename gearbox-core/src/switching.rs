@@ -49,9 +49,27 @@ pub fn natural_phase(kind: SwitchKind, slip: f64, kinetic: f64, holding: f64) ->
 }
 
 /// The [`SwitchValues`] of one element from the generated numbers
-/// `[slip, slip rate, force, kinetic, holding]`.
-pub fn switch_values_of(kind: SwitchKind, v: [f64; 5]) -> SwitchValues {
-    let [slip, slip_rate, force, kinetic, holding] = v;
+/// `[slip, slip rate, force, kinetic, holding, extra]`. A lossy mesh gives
+/// `[speed of gear a, its rate, loss torque at a, torque a receives, η_f, η_b]`: stuck, its
+/// loss must lie between `(1 − 1/η_b)·T` and `(1 − η_f)·T` (ordered) for the torque `T` gear
+/// `a` receives (Modelica's LossyGear: the limits of driving forward and backward).
+pub fn switch_values_of(kind: SwitchKind, v: [f64; 6]) -> SwitchValues {
+    let [slip, slip_rate, force, kinetic, holding, extra] = v;
+    if kind == SwitchKind::Lossy {
+        let (t, eta_f, eta_b) = (kinetic, holding, extra);
+        let (a, b) = ((1.0 - eta_f) * t, (1.0 - 1.0 / eta_b) * t);
+        return SwitchValues {
+            slip,
+            slip_rate,
+            force,
+            kinetic: 0.0,
+            lower: a.min(b),
+            upper: a.max(b),
+            engaged: true,
+            drive: t,
+            half_gap: 0.0,
+        };
+    }
     let (lower, upper, engaged, half_gap) = match kind {
         SwitchKind::Clutch => (-holding, holding, holding > 0.0, 0.0),
         SwitchKind::Freewheel => (-holding, f64::INFINITY, true, 0.0),

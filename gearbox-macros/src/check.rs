@@ -82,6 +82,15 @@ pub fn problems(problems: &[Problem], cx: &Ctxt) {
             Problem::UnknownElement { name, span } => {
                 cx.error_at(*span, format!("`{name}` is not a declared element"))
             }
+            Problem::Lossy {
+                variant,
+                name,
+                span,
+                why,
+            } => cx.error_at(
+                *span,
+                format!("lossy mesh `{name}` in variant `{variant}`: {why}"),
+            ),
             Problem::NoTorque {
                 variant,
                 name,

@@ -133,6 +133,18 @@ pub struct Contribution {
     /// Force elements (contact springs and dampers).
     pub elements: Vec<Element>,
     pub inertia_terms: Vec<InertiaTerm>,
+    /// A lossy mesh: its constraint row is `rows[0]`.
+    pub lossy: Option<LossySpec>,
+}
+
+/// A lossy mesh: its gears and its efficiencies when gear `a` drives (forward) and when
+/// gear `b` drives (backward).
+#[derive(Clone, Copy)]
+pub struct LossySpec {
+    pub a: usize,
+    pub b: usize,
+    pub forward: usize,
+    pub backward: usize,
 }
 
 /// One treatment of an element.

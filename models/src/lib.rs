@@ -9,6 +9,7 @@
 //!   differential;
 //! * [`clutch_pair`]: an engine and a load joined by a friction clutch with stick–slip;
 //! * [`backlash_pair`]: a gear pair whose compliant mesh has backlash;
+//! * [`lossy_pair`]: a gear pair whose mesh efficiency follows the power flow;
 //! * [`shaft10`], [`shaft50`], [`shaft200`]: a motor, a flexible shaft discretised into 10,
 //!   50 or 200 lumped inertias (`chain`), and a rotor.
 
@@ -16,6 +17,7 @@ mod backlash_pair_train;
 mod chain_train;
 mod clutch_pair_train;
 mod driveline_train;
+mod lossy_pair_train;
 mod oscillator_train;
 mod planetary_train;
 mod tiltrotor_train;
@@ -25,6 +27,7 @@ pub use backlash_pair_train::backlash_pair;
 pub use chain_train::{shaft10, shaft50, shaft200};
 pub use clutch_pair_train::clutch_pair;
 pub use driveline_train::driveline;
+pub use lossy_pair_train::lossy_pair;
 pub use oscillator_train::oscillator;
 pub use planetary_train::planetary;
 pub use tiltrotor_train::tiltrotor;
@@ -41,6 +44,7 @@ pub const TRAINS: &[TrainInfo] = &[
     driveline::INFO,
     clutch_pair::INFO,
     backlash_pair::INFO,
+    lossy_pair::INFO,
     shaft10::INFO,
     shaft50::INFO,
     shaft200::INFO,
@@ -97,6 +101,7 @@ pub fn visit<V: VariantVisitor>(
         "driveline" => driveline::visit(v, visitor),
         "clutch_pair" => clutch_pair::visit(v, visitor),
         "backlash_pair" => backlash_pair::visit(v, visitor),
+        "lossy_pair" => lossy_pair::visit(v, visitor),
         "shaft10" => shaft10::visit(v, visitor),
         "shaft50" => shaft50::visit(v, visitor),
         "shaft200" => shaft200::visit(v, visitor),

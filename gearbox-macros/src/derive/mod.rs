@@ -68,9 +68,10 @@ pub struct Variant {
     pub states: Vec<State>,
     /// Output expressions in the state symbols.
     pub outputs: Vec<OutputExpr>,
-    /// The switching elements: the train's clutches, brakes and freewheels, then the
-    /// elements with backlash.
+    /// The switching elements: the train's clutches, brakes and freewheels, the lossy
+    /// meshes, then the elements with backlash.
     pub switches: Vec<SwitchRef>,
+    pub lossy: Vec<LossyMesh>,
 }
 
 /// A switching element of a variant: a clutch, brake or freewheel of the train, or a force
@@ -78,7 +79,20 @@ pub struct Variant {
 #[derive(Clone, Copy, PartialEq, Eq, Debug)]
 pub enum SwitchRef {
     Friction(usize),
+    /// A lossy mesh (index into [`Variant::lossy`]).
+    Lossy(usize),
     Backlash(usize),
+}
+
+/// A lossy mesh of a variant: its block (one degree of freedom), its gear `a`, the bodies on
+/// `a`'s side of it (the mesh cut, the block falls in two), and its efficiencies.
+pub struct LossyMesh {
+    pub name: String,
+    pub block: usize,
+    pub a: usize,
+    pub side_a: Vec<usize>,
+    pub forward: usize,
+    pub backward: usize,
 }
 
 /// An output: a combination of the states, or an element's transmitted torque.
@@ -123,6 +137,13 @@ pub enum Problem {
     },
     /// An output names an element that does not exist.
     UnknownElement { name: String, span: Span },
+    /// A lossy mesh where the derivation cannot split the torque it transmits.
+    Lossy {
+        variant: String,
+        name: String,
+        span: Span,
+        why: String,
+    },
     /// An output asks for a torque the variant does not have as a force (a rigid mesh's is
     /// eliminated with its constraint).
     NoTorque {
@@ -160,8 +181,12 @@ fn derive_variant(
     let mut rows: Vec<(usize, &[(usize, Sym)])> = Vec::new();
     let mut elements: Vec<Element> = train.elements.clone();
     let mut inertia_terms: Vec<InertiaTerm> = Vec::new();
+    let mut lossy_specs = Vec::new();
     for (i, t) in train.treated.iter().enumerate() {
         let c = &t.in_variant(vname).contribution;
+        if let Some(l) = c.lossy {
+            lossy_specs.push((i, l));
+        }
         rows.extend(c.rows.iter().map(|r| (i, r.as_slice())));
         elements.extend(c.elements.iter().cloned());
         inertia_terms.extend(c.inertia_terms.iter().cloned());
@@ -178,6 +203,7 @@ fn derive_variant(
         })
         .unwrap_or_default();
     let (blocks, block_of) = blocks::derive(train, envs, vname, &rows, &listed)?;
+    let lossy = lossy_meshes(train, vname, &rows, &lossy_specs, &blocks, &block_of)?;
 
     // Speed states: blocks in order of their first member, coordinates in block order;
     // with a state list, in its order.
@@ -193,9 +219,11 @@ fn derive_variant(
         states: Vec::new(),
         outputs: Vec::new(),
         switches: Vec::new(),
+        lossy,
     };
     v.switches = (0..train.switches.len())
         .map(SwitchRef::Friction)
+        .chain((0..v.lossy.len()).map(SwitchRef::Lossy))
         .chain(
             v.elements
                 .iter()
@@ -283,6 +311,80 @@ fn derive_variant(
     v.roles = roles;
     v.outputs = outputs::derive(train, envs, &v, &springs)?;
     Ok(v)
+}
+
+/// The lossy meshes of a variant: each in a block of one degree of freedom, where cutting
+/// it splits the block (so the torque it transmits is that side's).
+fn lossy_meshes(
+    train: &Train,
+    vname: &str,
+    rows: &[(usize, &[(usize, Sym)])],
+    specs: &[(usize, crate::model::LossySpec)],
+    blocks: &[Block],
+    block_of: &[usize],
+) -> Result<Vec<LossyMesh>, Vec<Problem>> {
+    let mut out = Vec::new();
+    let mut problems = Vec::new();
+    for &(ti, spec) in specs {
+        let t = &train.treated[ti];
+        let problem = |why: String| Problem::Lossy {
+            variant: vname.to_string(),
+            name: t.name.to_string(),
+            span: t.span,
+            why,
+        };
+        let block = block_of[spec.a];
+        if blocks[block].dof() != 1 {
+            problems.push(problem(format!(
+                "it is in a block with {} degrees of freedom (a planetary set or a differential); a lossy mesh joins gears of a one-degree-of-freedom train",
+                blocks[block].dof()
+            )));
+            continue;
+        }
+        if out.iter().any(|l: &LossyMesh| l.block == block) {
+            problems.push(problem(
+                "a second lossy mesh in one rigid cluster: give each cluster one lossy mesh (the others `rigid`)".into(),
+            ));
+            continue;
+        }
+        // The bodies reachable from `a` without this mesh.
+        let mut side = vec![spec.a];
+        let mut grew = true;
+        while grew {
+            grew = false;
+            for (k, r) in rows {
+                if *k == ti || !r.iter().any(|(b, _)| side.contains(b)) {
+                    continue;
+                }
+                for (b, _) in r.iter() {
+                    if !side.contains(b) {
+                        side.push(*b);
+                        grew = true;
+                    }
+                }
+            }
+        }
+        if side.contains(&spec.b) {
+            problems.push(problem(
+                "it closes a loop of rigid meshes, so the torque it transmits is not fixed by one side of it".into(),
+            ));
+            continue;
+        }
+        side.sort();
+        out.push(LossyMesh {
+            name: t.name.to_string(),
+            block,
+            a: spec.a,
+            side_a: side,
+            forward: spec.forward,
+            backward: spec.backward,
+        });
+    }
+    if problems.is_empty() {
+        Ok(out)
+    } else {
+        Err(problems)
+    }
 }
 
 impl Variant {

@@ -10,8 +10,8 @@ use crate::ast::{self, Item, LinkKind, SetKind};
 use crate::ctxt::Ctxt;
 use crate::expr;
 use crate::model::{
-    Contribution, Direction, ElemKind, Element, Law, Need, Play, Train, Treated, TreatedKind,
-    Treatment, UserLaw,
+    Contribution, Direction, ElemKind, Element, Law, LossySpec, Need, Play, Train, Treated,
+    TreatedKind, Treatment, UserLaw,
 };
 use crate::sym::Sym;
 
@@ -254,8 +254,14 @@ pub(super) fn add_term(w: &mut Vec<(usize, Sym)>, b: Option<usize>, coef: Sym) {
     }
 }
 
-/// A treatment of a gear contact: its name, its spring (compliant) and its damping.
-type ContactTreatment = (String, Option<SpringSpec>, Option<usize>);
+/// A treatment of a gear contact: its name, its spring (compliant) and its damping, or its
+/// efficiencies (lossy).
+type ContactTreatment = (
+    String,
+    Option<SpringSpec>,
+    Option<usize>,
+    Option<(usize, usize)>,
+);
 
 /// The common treatments of a gear contact: `rigid`, `compliant { stiffness, damping,
 /// backlash, … }`, `slip { damping }`.
@@ -269,15 +275,52 @@ fn contact_treatments(
     let mut out: Vec<ContactTreatment> = Vec::new();
     for t in list {
         let k = t.kind.to_string();
-        if out.iter().any(|(n, _, _)| *n == k) {
+        if out.iter().any(|(n, _, _, _)| *n == k) {
             cx.error_spanned_by(&t.kind, format!("treatment `{k}` is given twice"));
             continue;
         }
+        let mut eff = None;
         let (stiff, damp) = match k.as_str() {
             "rigid" => {
                 if let Some(f) = &t.fields {
                     cx.error_at(f.brace, "a rigid mesh takes no properties");
                 }
+                (None, None)
+            }
+            "lossy" => {
+                let Some(fl) = &t.fields else {
+                    cx.error_spanned_by(
+                        &t.kind,
+                        "a lossy mesh needs its efficiencies: `lossy { forward: eta_f, backward: eta_b }`",
+                    );
+                    continue;
+                };
+                let f = fields(cx, &fl.fields, &["forward", "backward"], "a lossy mesh");
+                let mut get = |key: &str, role: &str| {
+                    f.get(key).map(|e| {
+                        field_value(
+                            train,
+                            names,
+                            cx,
+                            e,
+                            Need::Positive,
+                            format!("{role} of mesh `{name}`"),
+                        )
+                    })
+                };
+                let fwd = get("forward", "efficiency when the first gear drives (forward)");
+                let bwd = get(
+                    "backward",
+                    "efficiency when the second gear drives (backward)",
+                );
+                let (Some(fwd), Some(bwd)) = (fwd, bwd) else {
+                    cx.error_at(
+                        fl.brace,
+                        format!("lossy mesh `{name}` needs `forward` and `backward` efficiencies"),
+                    );
+                    continue;
+                };
+                eff = Some((fwd, bwd));
                 (None, None)
             }
             "compliant" | "slip" => {
@@ -329,11 +372,11 @@ fn contact_treatments(
                 (stiff, damp)
             }
             _ => {
-                cx.error_spanned_by(&t.kind, format!("unknown mesh treatment `{k}` (expected `rigid`, `compliant {{ stiffness, damping }}` or `slip {{ damping }}`)"));
+                cx.error_spanned_by(&t.kind, format!("unknown mesh treatment `{k}` (expected `rigid`, `compliant {{ stiffness, damping }}`, `slip {{ damping }}` or `lossy {{ forward, backward }}`)"));
                 continue;
             }
         };
-        out.push((k, stiff, damp));
+        out.push((k, stiff, damp, eff));
     }
     out
 }
@@ -493,7 +536,7 @@ fn mesh(train: &mut Train, names: &Names, cx: &Ctxt, claims: &mut Claims, m: &as
     let mut treatments = contact_treatments(train, names, cx, &m.treatments, &name);
     let explicit = !m.treatments.is_empty();
     if !explicit {
-        treatments.push(("rigid".into(), None, None));
+        treatments.push(("rigid".into(), None, None, None));
     }
     let (Some(Some(a)), Some(Some(b))) = (a, b) else {
         return;
@@ -540,9 +583,20 @@ fn mesh(train: &mut Train, names: &Names, cx: &Ctxt, claims: &mut Claims, m: &as
     });
     let treatments = treatments
         .into_iter()
-        .map(|(tname, spring, damping)| {
+        .map(|(tname, spring, damping, eff)| {
             let spring = spring.unwrap_or_default();
-            let contribution = if tname == "rigid" {
+            let contribution = if let Some((forward, backward)) = eff {
+                Contribution {
+                    rows: vec![w.clone()],
+                    lossy: Some(LossySpec {
+                        a,
+                        b,
+                        forward,
+                        backward,
+                    }),
+                    ..Default::default()
+                }
+            } else if tname == "rigid" {
                 Contribution {
                     rows: vec![w.clone()],
                     ..Default::default()

@@ -337,8 +337,8 @@ pub(super) fn planetary(
                 rows.extend(planets.iter().map(|&p| sun_dir(p, &Sym::one())));
                 Contribution {
                     rows,
-                    elements: Vec::new(),
                     inertia_terms: orbital.clone(),
+                    ..Default::default()
                 }
             }
             Some(c) => {
@@ -385,9 +385,9 @@ pub(super) fn planetary(
                     }
                 }
                 Contribution {
-                    rows: Vec::new(),
                     elements,
                     inertia_terms: orbital.clone(),
+                    ..Default::default()
                 }
             }
         };
@@ -582,6 +582,7 @@ pub(super) fn differential(
             term(&mut speed, br, -0.5);
             Contribution {
                 rows: vec![row],
+                lossy: None,
                 elements: Vec::new(),
                 inertia_terms: spider
                     .map(|j| InertiaTerm {

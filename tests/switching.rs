@@ -172,3 +172,153 @@ fn lossy_pair_steady_speeds_and_time_constants_in_both_directions() {
         }
     }
 }
+
+gearbox::gear_train! {
+    /// A disc held by a brake, driven by a torque.
+    pub train braked {
+        param j = 0.5;
+        param t_k = 30.0;
+        param t_s = 40.0;
+        input t;
+        body disc { inertia: j }
+        brake brake: disc { kinetic: t_k, static: t_s }
+        torque t -> disc;
+        output speed = speed(disc);
+        output brake_torque = torque(brake);
+    }
+}
+
+#[test]
+fn a_brake_holds_below_its_static_capacity_and_breaks_away_at_it() {
+    use braked::Default as Braked;
+    let p = braked::Params::default();
+    let v = p.values();
+    // Below the static capacity it holds, carrying the whole torque.
+    let traj = simulate(
+        &Braked,
+        &v,
+        &[Signal::Constant(0.9 * p.t_s)],
+        0.0,
+        2.0,
+        SVector::zeros(),
+        &tight("dopri5"),
+    )
+    .unwrap();
+    assert!(traj.events.is_empty());
+    assert!(traj.x.iter().all(|x| x[0] == 0.0));
+    let mode = traj.mode_at(0);
+    assert_eq!(mode.phase(0), Phase::Stuck);
+    assert_close(
+        Braked.output_in(1, &v, &[0.0], &[0.9 * p.t_s], &mode),
+        0.9 * p.t_s,
+        1e-14,
+        p.t_s,
+        "holding torque",
+    );
+    // A ramp 0 → 2 T_s over 1 s breaks it away at t = 0.5 s, then it slides with T_k:
+    // J ω̇ = T(t) − T_k, ω(t) = (T_s (t² − t*²) − T_k (t − t*))/J after t* = 0.5.
+    let ramp = Signal::Ramp {
+        start: 0.0,
+        end: 1.0,
+        from: 0.0,
+        to: 2.0 * p.t_s,
+    };
+    for solver in ["ode45", "dopri5", "stiff"] {
+        let traj = simulate(&Braked, &v, &[ramp.clone()], 0.0, 1.0, SVector::zeros(), &tight(solver))
+            .unwrap();
+        assert_eq!(traj.events.len(), 1, "{solver}: {:?}", traj.events);
+        let e = &traj.events[0];
+        assert_eq!((e.kind, e.to), (EventKind::Breakaway, Phase::Forward));
+        assert_close(e.t, 0.5, 1e-11, 1.0, "breakaway time");
+        let w = traj.x.last().unwrap()[0];
+        let exact = (p.t_s * (1.0 - 0.25) - p.t_k * 0.5) / p.j;
+        assert_close(w, exact, 1e-8, exact, "speed at 1 s");
+    }
+}
+
+gearbox::gear_train! {
+    /// A driver and a driven disc through a freewheel, each with drag.
+    pub train one_way {
+        param j1 = 0.1;
+        param j2 = 0.8;
+        param c1 = 0.5;
+        param c2 = 0.4;
+        input t;
+        body driver { inertia: j1 }
+        body driven { inertia: j2 }
+        freewheel fw: driver -> driven;
+        damper d1: driver -> ground { damping: c1 }
+        damper d2: driven -> ground { damping: c2 }
+        torque t -> driver;
+    }
+}
+
+#[test]
+fn a_freewheel_drives_then_overruns() {
+    use one_way::Default as OneWay;
+    let p = one_way::Params::default();
+    let v = p.values();
+    // Driven while the torque acts (locked, λ ≥ 0); when it is cut at t = 1 the driver
+    // (c1/j1 = 5/s) would slow faster than the driven disc (c2/j2 = 0.5/s), so the
+    // freewheel releases at once and the driven disc overruns: each then decays alone.
+    let torque = Signal::Step {
+        time: 1.0,
+        before: 10.0,
+        after: 0.0,
+    };
+    let traj = simulate(&OneWay, &v, &[torque], 0.0, 3.0, SVector::zeros(), &tight("dopri5"))
+        .unwrap();
+    assert_eq!(traj.events.len(), 1, "{:?}", traj.events);
+    assert_eq!(traj.events[0].t, 1.0);
+    assert_eq!(
+        (traj.events[0].from, traj.events[0].to),
+        (Phase::Stuck, Phase::Backward)
+    );
+    // Locked: (J1 + J2) ω̇ = T − (c1 + c2) ω from rest.
+    let (j, c) = (p.j1 + p.j2, p.c1 + p.c2);
+    let w1 = 10.0 / c * (1.0 - (-c / j).exp());
+    let x_end = traj.x.last().unwrap();
+    assert_close(x_end[0], w1 * (-(p.c1 / p.j1) * 2.0).exp(), 1e-8, w1, "driver");
+    assert_close(x_end[1], w1 * (-(p.c2 / p.j2) * 2.0).exp(), 1e-8, w1, "driven");
+}
+
+#[test]
+fn stick_slip_under_a_sine_has_few_events_that_agree_between_solvers() {
+    use clutch_pair::Default as Pair;
+    let v = clutch_pair::Params::default().values();
+    // The engine torque swings past the clutch's capacity both ways twice a second.
+    let torque = Signal::Sine {
+        offset: 20.0,
+        amplitude: 200.0,
+        frequency: 2.0,
+        phase: 0.0,
+        start: 0.0,
+    };
+    let mut runs = Vec::new();
+    for solver in ["ode45", "dopri5", "stiff"] {
+        let traj = simulate(
+            &Pair,
+            &v,
+            &[torque.clone()],
+            0.0,
+            3.0,
+            SVector::zeros(),
+            &with_tolerances(solver, 1e-12, 1e-12),
+        )
+        .unwrap();
+        // At most four switches per period of the torque: no chattering.
+        assert!(
+            !traj.events.is_empty() && traj.events.len() <= 4 * 6,
+            "{solver}: {} events",
+            traj.events.len()
+        );
+        runs.push(traj.events.iter().map(|e| (e.t, e.kind)).collect::<Vec<_>>());
+    }
+    for r in &runs[1..] {
+        assert_eq!(r.len(), runs[0].len(), "{runs:?}");
+        for ((ta, ka), (tb, kb)) in r.iter().zip(&runs[0]) {
+            assert_eq!(ka, kb);
+            assert!((ta - tb).abs() < 1e-8, "{ta} vs {tb}");
+        }
+    }
+}

@@ -322,3 +322,79 @@ fn stick_slip_under_a_sine_has_few_events_that_agree_between_solvers() {
         }
     }
 }
+
+/// Every combination of phases of `M`'s switching elements (and, for a lossy mesh, both
+/// drive directions).
+fn every_mode<M: Model<N>, const N: usize>() -> Vec<gearbox::SwitchMode> {
+    let n = M::SWITCHES.len();
+    let choices = [
+        (Phase::Forward, true),
+        (Phase::Forward, false),
+        (Phase::Backward, true),
+        (Phase::Backward, false),
+        (Phase::Stuck, true),
+        (Phase::Free, true),
+    ];
+    let mut out = Vec::new();
+    let total = choices.len().pow(n as u32);
+    for k in 0..total {
+        let mut m = gearbox::SwitchMode::new(n);
+        let mut r = k;
+        for i in 0..n {
+            let (ph, a) = choices[r % choices.len()];
+            m.set_phase(i, ph);
+            m.set_a_drives(i, a);
+            r /= choices.len();
+        }
+        out.push(m);
+    }
+    out
+}
+
+/// The energy identity dE/dt = P_in − P_diss in every mode, at states on and off the stuck
+/// elements' constraints (off them, a stuck element's constraint torque times its slip counts
+/// as dissipated), a backlash's phase matching its deflection (its stored energy is that of
+/// the deflection).
+fn energy_in_every_mode<M: Model<N>, const N: usize>(m: M, states: &[[f64; N]], inputs: &[f64]) {
+    let p = <M::Params as Default>::default().values();
+    for mode in every_mode::<M, N>() {
+        for x in states {
+            let mut sv = vec![gearbox::SwitchValues::default(); M::SWITCHES.len()];
+            m.switch_values(&p, x, inputs, &mode, &mut sv);
+            let matches = M::SWITCHES.iter().zip(&sv).enumerate().all(|(i, (s, v))| {
+                s.kind != gearbox::SwitchKind::Backlash
+                    || gearbox::switching::natural_phase(s.kind, v.slip, 0.0, v.half_gap)
+                        == mode.phase(i)
+            });
+            if !matches {
+                continue;
+            }
+            let (r, scale) =
+                gearbox::energy_residual_in(&m, &p, &SVector::from(*x), inputs, Some(&mode));
+            assert!(
+                r.abs() <= 1e-12 * scale.max(1e-300),
+                "{} / {}: mode {:?} at {x:?}: residual {r:e} of {scale:e}",
+                M::TRAIN,
+                M::VARIANT,
+                mode.phases()
+            );
+        }
+    }
+}
+
+#[test]
+fn the_energy_identity_holds_in_every_mode() {
+    use gearbox::models::{backlash_pair, lossy_pair};
+    // Clutch pair: speeds equal (on the stuck constraint) and apart.
+    energy_in_every_mode(clutch_pair::Default, &[[30.0, 30.0], [50.0, -3.0]], &[60.0]);
+    // Lossy pair: its one speed.
+    energy_in_every_mode(lossy_pair::Lossy, &[[12.0], [-4.0], [0.0]], &[1.5, -2.0]);
+    // Backlash pair: inside the gap, in contact either side.
+    energy_in_every_mode(
+        backlash_pair::Compliant,
+        &[[3.0, 1.0, 0.0], [2.0, -1.0, 2.0e-4], [-1.0, 4.0, -2.5e-4]],
+        &[5.0],
+    );
+    energy_in_every_mode(braked::Default, &[[0.0], [7.0]], &[12.0]);
+    energy_in_every_mode(one_way::Default, &[[5.0, 5.0], [2.0, 6.0]], &[3.0]);
+}

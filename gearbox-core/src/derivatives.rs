@@ -329,7 +329,21 @@ pub fn energy_residual<M: Model<N>, const N: usize>(
     x: &SVector<f64, N>,
     u: &[f64],
 ) -> (f64, f64) {
-    let f = rhs(model, p, x, u);
+    energy_residual_in(model, p, x, u, None)
+}
+
+/// [`energy_residual`] in a mode of the switching elements ([`Model::rhs_in`] and
+/// [`Model::power_in`]): a sliding clutch dissipates its torque times its slip, a stuck one
+/// nothing (on the constraint), a lossy mesh its loss torque times its speed, a backlash all
+/// of its contact force but the spring's.
+pub fn energy_residual_in<M: Model<N>, const N: usize>(
+    model: &M,
+    p: &[f64],
+    x: &SVector<f64, N>,
+    u: &[f64],
+    mode: Option<&SwitchMode>,
+) -> (f64, f64) {
+    let f = SVector::from(eval(model, p, &x.data.0[0], u, mode));
     let grad = if const { N <= ONE_PASS_MAX } {
         let pd: Vec<DualSVec64<N>> = lift(p);
         let xd: [DualSVec64<N>; N] =
@@ -342,7 +356,10 @@ pub fn energy_residual<M: Model<N>, const N: usize>(
         gradient_chunked(x, |xd| model.energy(&pd, xd))
     };
     let de_dt: f64 = (0..N).map(|i| grad[i] * f[i]).sum();
-    let power = model.power(p, &x.data.0[0], u);
+    let power = match mode {
+        None => model.power(p, &x.data.0[0], u),
+        Some(m) => model.power_in(p, &x.data.0[0], u, m),
+    };
     // The scale is that of the largest terms, which may cancel in dE/dt.
     let scale = (0..N).map(|i| (grad[i] * f[i]).abs()).sum::<f64>()
         + power.input.abs()

@@ -112,7 +112,7 @@ pub use verify::{
 };
 
 pub use derivatives::{
-    energy_residual, jacobian_u, jacobian_u_in, jacobian_x, jacobian_x_in, output_row, rhs,
+    energy_residual, energy_residual_in, jacobian_u, jacobian_u_in, jacobian_x, jacobian_x_in, output_row, rhs,
     sensitivity,
 };
 pub use model::{

@@ -335,6 +335,11 @@ struct EquilibriumResidual<'a>(&'a Draw);
 impl VariantVisitor for EquilibriumResidual<'_> {
     type Output = Result<(), TestCaseError>;
     fn visit<M: Model<N>, const N: usize>(self, m: M) -> Self::Output {
+        // A model with switching elements has an equilibrium per mode (a clutch stuck or
+        // slipping): `tests/switching.rs` checks those.
+        if !M::SWITCHES.is_empty() {
+            return Ok(());
+        }
         let (params, p) = self.0.params::<M, N>()?;
         let u = self.0.positive_inputs::<M, N>();
         solve_equilibrium(&m, &params, &p, &u).map(|_| ())
@@ -361,7 +366,8 @@ impl VariantVisitor for Poles<'_> {
     /// skipped; a future model with one would fail here and belongs in `undamped` below.
     fn visit<M: Model<N>, const N: usize>(self, m: M) -> Self::Output {
         let undamped: &[&str] = &[];
-        if undamped.contains(&M::TRAIN) {
+        // Switching models are linearised per mode (`tests/switching.rs`).
+        if undamped.contains(&M::TRAIN) || !M::SWITCHES.is_empty() {
             return Ok(());
         }
         let (params, p) = self.0.params::<M, N>()?;
@@ -472,6 +478,9 @@ impl VariantVisitor for SolversAgree<'_> {
     fn visit<M: Model<N>, const N: usize>(self, m: M) -> Self::Output {
         let (_, p) = self.0.params::<M, N>()?;
         let u = self.0.positive_inputs::<M, N>();
+        if !M::SWITCHES.is_empty() {
+            return switching_solvers_agree(&m, &p, &u);
+        }
         let x0 = SVector::<f64, N>::zeros();
         let (_, a0) = jacobian_x(&m, &p, &x0, &u);
         let a0 = DMatrix::from_column_slice(N, N, a0.as_slice());
@@ -516,6 +525,69 @@ impl VariantVisitor for SolversAgree<'_> {
         }
         Ok(())
     }
+}
+
+/// The span of a switching model's step response (s): a few events (a backlash rattles
+/// hundreds of times in [`SPAN`], each impact amplifying the solvers' differences).
+const SWITCHING_SPAN: f64 = 0.05;
+/// The bound of a switching model's comparison, in the same units as [`AGREE`]: each event
+/// restarts the solvers, and a contact amplifies what they differed by before it.
+const SWITCHING_AGREE: f64 = 1000.0;
+
+/// A model with switching elements: the hybrid simulation with ode45, dopri5 and rodas agree
+/// at 8 points of a step response from rest, events located by each.
+fn switching_solvers_agree<M: Model<N>, const N: usize>(
+    m: &M,
+    p: &[f64],
+    u: &[f64],
+) -> Result<(), TestCaseError> {
+    use gearbox::{Method, Signal, SimOptions, simulate};
+    let signals: Vec<Signal> = u.iter().map(|v| Signal::Constant(*v)).collect();
+    let run = |method: Method| {
+        let opts = SimOptions {
+            method,
+            ..SimOptions::default()
+        };
+        simulate(m, p, &signals, 0.0, SWITCHING_SPAN, SVector::zeros(), &opts)
+            .map_err(|e| TestCaseError::fail(format!("{}/{}: {e}", M::TRAIN, M::VARIANT)))
+    };
+    let d = run(Method::Dopri5(Dopri5Options::with_tolerances(RTOL, ATOL)))?;
+    let others = [
+        (
+            "ode45",
+            run(Method::Ode45(Ode45Options {
+                rtol: RTOL,
+                atol: ATOL,
+                ..Ode45Options::default()
+            }))?,
+        ),
+        (
+            "rodas",
+            run(Method::Rodas(RodasOptions::with_tolerances(RTOL, ATOL)))?,
+        ),
+    ];
+    let peak: [f64; N] =
+        core::array::from_fn(|i| d.x.iter().map(|x| x[i].abs()).fold(0.0, f64::max));
+    for (name, o) in &others {
+        for k in 1..=8 {
+            let t = SWITCHING_SPAN * k as f64 / 8.0;
+            let (xa, _) = o.sample(t).unwrap();
+            let (xb, _) = d.sample(t).unwrap();
+            for i in 0..N {
+                let bound = SWITCHING_AGREE * (RTOL * peak[i] + ATOL);
+                prop_assert!(
+                    (xa[i] - xb[i]).abs() <= bound,
+                    "{}/{}: {name} and dopri5 differ in {} at t = {t}: {:e} vs {:e}",
+                    M::TRAIN,
+                    M::VARIANT,
+                    M::STATES[i],
+                    xa[i],
+                    xb[i]
+                );
+            }
+        }
+    }
+    Ok(())
 }
 
 proptest! {

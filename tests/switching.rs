@@ -224,8 +224,16 @@ fn a_brake_holds_below_its_static_capacity_and_breaks_away_at_it() {
         to: 2.0 * p.t_s,
     };
     for solver in ["ode45", "dopri5", "stiff"] {
-        let traj = simulate(&Braked, &v, &[ramp.clone()], 0.0, 1.0, SVector::zeros(), &tight(solver))
-            .unwrap();
+        let traj = simulate(
+            &Braked,
+            &v,
+            &[ramp.clone()],
+            0.0,
+            1.0,
+            SVector::zeros(),
+            &tight(solver),
+        )
+        .unwrap();
         assert_eq!(traj.events.len(), 1, "{solver}: {:?}", traj.events);
         let e = &traj.events[0];
         assert_eq!((e.kind, e.to), (EventKind::Breakaway, Phase::Forward));
@@ -266,8 +274,16 @@ fn a_freewheel_drives_then_overruns() {
         before: 10.0,
         after: 0.0,
     };
-    let traj = simulate(&OneWay, &v, &[torque], 0.0, 3.0, SVector::zeros(), &tight("dopri5"))
-        .unwrap();
+    let traj = simulate(
+        &OneWay,
+        &v,
+        &[torque],
+        0.0,
+        3.0,
+        SVector::zeros(),
+        &tight("dopri5"),
+    )
+    .unwrap();
     assert_eq!(traj.events.len(), 1, "{:?}", traj.events);
     assert_eq!(traj.events[0].t, 1.0);
     assert_eq!(
@@ -278,8 +294,20 @@ fn a_freewheel_drives_then_overruns() {
     let (j, c) = (p.j1 + p.j2, p.c1 + p.c2);
     let w1 = 10.0 / c * (1.0 - (-c / j).exp());
     let x_end = traj.x.last().unwrap();
-    assert_close(x_end[0], w1 * (-(p.c1 / p.j1) * 2.0).exp(), 1e-8, w1, "driver");
-    assert_close(x_end[1], w1 * (-(p.c2 / p.j2) * 2.0).exp(), 1e-8, w1, "driven");
+    assert_close(
+        x_end[0],
+        w1 * (-(p.c1 / p.j1) * 2.0).exp(),
+        1e-8,
+        w1,
+        "driver",
+    );
+    assert_close(
+        x_end[1],
+        w1 * (-(p.c2 / p.j2) * 2.0).exp(),
+        1e-8,
+        w1,
+        "driven",
+    );
 }
 
 #[test]
@@ -312,7 +340,12 @@ fn stick_slip_under_a_sine_has_few_events_that_agree_between_solvers() {
             "{solver}: {} events",
             traj.events.len()
         );
-        runs.push(traj.events.iter().map(|e| (e.t, e.kind)).collect::<Vec<_>>());
+        runs.push(
+            traj.events
+                .iter()
+                .map(|e| (e.t, e.kind))
+                .collect::<Vec<_>>(),
+        );
     }
     for r in &runs[1..] {
         assert_eq!(r.len(), runs[0].len(), "{runs:?}");

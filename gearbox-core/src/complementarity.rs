@@ -15,7 +15,7 @@
 
 use thiserror::Error;
 
-use crate::model::{MAX_SWITCHES, Model, Phase, SwitchKind, SwitchMode, SwitchValues};
+use crate::model::{MAX_SWITCHES, Model, Phase, SwitchInfo, SwitchKind, SwitchMode, SwitchValues};
 
 /// Options of the mode decision. [`Default`] is what the simulation uses.
 #[derive(Clone, Debug, PartialEq)]
@@ -67,17 +67,31 @@ pub struct Exit {
 /// is `+∞`. For a clutch: sliding forward `[slip, holding]`, backward `[−slip, holding]`,
 /// stuck `[upper − torque, torque − lower]`, free `[−holding, ∞]`; a freewheel: overrunning
 /// `[−slip, ∞]`, locked `[torque − lower, ∞]`; a backlash (slip = deflection d, h half the
-/// play): in contact forward `[d − h, ∞]`, backward `[−h − d, ∞]`, in the gap `[h − d, h + d]`;
+/// play): in contact forward `[d − h, piece]`, backward `[−h − d, piece]` (the piece of the
+/// contact law keeps its sign conditions), in the gap `[h − d, h + d]`;
 /// a lossy mesh rolling forward `[slip, ±T]` (the torque gear a receives keeps the sign that
 /// says which side drives), backward `[−slip, ∓T]`, stuck as a clutch.
-pub fn guards(kind: SwitchKind, phase: Phase, a_drives: bool, v: &SwitchValues) -> [f64; 2] {
+pub fn guards(info: &SwitchInfo, phase: Phase, branch: u8, v: &SwitchValues) -> [f64; 2] {
     let inf = f64::INFINITY;
+    let kind = info.kind;
     // Lossy mesh rolling: the slip keeps its sign, and so does the power flow.
     let drive = |dir: f64| {
-        if a_drives {
+        if branch == 0 {
             v.drive * dir
         } else {
             -v.drive * dir
+        }
+    };
+    // Backlash in contact: the piece of its contact law keeps its conditions (spring part
+    // `s`, damper part `d`, along the contact's direction).
+    let piece = |dir: f64| {
+        let (s, d) = (dir * v.kinetic, dir * v.drive);
+        match (info.limited, branch) {
+            (false, 0) => s + d,
+            (false, _) => -(s + d),
+            (true, 0) => (s + d).min(s - d),
+            (true, 1) => (s + d).min(d - s),
+            (true, _) => -(s + d),
         }
     };
     match (kind, phase) {
@@ -87,8 +101,8 @@ pub fn guards(kind: SwitchKind, phase: Phase, a_drives: bool, v: &SwitchValues) 
         (SwitchKind::Clutch, Phase::Free) => [-v.upper, inf],
         (SwitchKind::Freewheel, Phase::Backward) => [-v.slip, inf],
         (SwitchKind::Freewheel, _) => [v.force - v.lower, inf],
-        (SwitchKind::Backlash, Phase::Forward) => [v.slip - v.half_gap, inf],
-        (SwitchKind::Backlash, Phase::Backward) => [-v.half_gap - v.slip, inf],
+        (SwitchKind::Backlash, Phase::Forward) => [v.slip - v.half_gap, piece(1.0)],
+        (SwitchKind::Backlash, Phase::Backward) => [-v.half_gap - v.slip, piece(-1.0)],
         (SwitchKind::Backlash, _) => [v.half_gap - v.slip, v.half_gap + v.slip],
         (SwitchKind::Lossy, Phase::Forward) => [v.slip, drive(1.0)],
         (SwitchKind::Lossy, Phase::Backward) => [-v.slip, drive(-1.0)],
@@ -136,6 +150,8 @@ fn candidates(
             plain(match (exit, previous.0) {
                 (Some(0), Free) => vec![Forward],
                 (Some(1), Free) => vec![Backward],
+                // A kink of the contact law: the same contact on another piece.
+                (Some(1), Forward | Backward) => vec![previous.0],
                 (Some(_), _) => vec![Free],
                 _ if d > h + zero => vec![Forward],
                 _ if d < -h - zero => vec![Backward],
@@ -245,6 +261,7 @@ pub fn decide<M: Model<N>, const N: usize>(
         .map(|i| {
             let e = exit.filter(|e| e.element == i).map(|e| e.slot);
             let prev = (previous.phase(i), previous.a_drives(i));
+            // A backlash's branch follows from its state (below), not from a choice.
             candidates(M::SWITCHES[i].kind, &v0[i], prev, e, zero)
         })
         .collect();
@@ -268,7 +285,7 @@ pub fn decide<M: Model<N>, const N: usize>(
             })
     };
     if undecided.is_empty() {
-        return Ok(base);
+        return Ok(with_backlash_branches(model, p, x, u, base));
     }
     if undecided.len() <= opts.max_enumerated {
         // Every combination, fewest departures from the preferred phases first.
@@ -293,7 +310,7 @@ pub fn decide<M: Model<N>, const N: usize>(
                 r /= sizes[j];
             }
             if check(&mode) {
-                return Ok(mode);
+                return Ok(with_backlash_branches(model, p, x, u, mode));
             }
         }
     } else {
@@ -301,7 +318,7 @@ pub fn decide<M: Model<N>, const N: usize>(
         let mut mode = base;
         for _ in 0..4 * undecided.len() + 4 {
             if check(&mode) {
-                return Ok(mode);
+                return Ok(with_backlash_branches(model, p, x, u, mode));
             }
             let v = values(model, p, x, u, &mode);
             let worst = undecided
@@ -332,6 +349,36 @@ pub fn decide<M: Model<N>, const N: usize>(
             .collect::<Vec<_>>()
             .join(", "),
     })
+}
+
+/// The mode with every backlash in contact on the piece of its law its state gives.
+fn with_backlash_branches<M: Model<N>, const N: usize>(
+    model: &M,
+    p: &[f64],
+    x: &[f64; N],
+    u: &[f64],
+    mut mode: SwitchMode,
+) -> SwitchMode {
+    if !M::SWITCHES.iter().any(|s| s.kind == SwitchKind::Backlash) {
+        return mode;
+    }
+    let v = values(model, p, x, u, &mode);
+    for (i, info) in M::SWITCHES.iter().enumerate() {
+        if info.kind != SwitchKind::Backlash {
+            continue;
+        }
+        let dir = match mode.phase(i) {
+            Phase::Forward => 1.0,
+            Phase::Backward => -1.0,
+            _ => {
+                mode.set_branch(i, 0);
+                continue;
+            }
+        };
+        let b = crate::switching::backlash_branch(info.limited, dir, v[i].kinetic, v[i].drive);
+        mode.set_branch(i, b);
+    }
+    mode
 }
 
 /// How far a stuck element's torque is outside its band.

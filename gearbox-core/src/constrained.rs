@@ -146,7 +146,8 @@ mod tests {
         // J1 a1 = T − λ, J2 a2 = −L + λ, a1 = a2 (w = e1 − e2): a = (T − L)/(J1 + J2),
         // λ = (J2 T + J1 L)/(J1 + J2).
         let (j1, j2, t, l) = (0.25f64, 1.2f64, 40.0f64, 15.0f64);
-        let (a, lam) = constrained([[j1, 0.0], [0.0, j2]], [t, -l], [[1.0, -1.0]], [true]);
+        let w = [[1.0, -1.0]];
+        let (a, lam) = constrained([[j1, 0.0], [0.0, j2]], [t, -l], w, w, [true]);
         let acc = (t - l) / (j1 + j2);
         assert!((a[0] - acc).abs() < 1e-14 && (a[1] - acc).abs() < 1e-14);
         assert!((lam[0] - (j2 * t + j1 * l) / (j1 + j2)).abs() < 1e-13);

@@ -351,8 +351,7 @@ impl<M: Model<N>, const N: usize> Guards<'_, M, N> {
         let mut g = Vec::with_capacity(2 * self.values.len());
         for (i, v) in self.values.iter().enumerate() {
             let mode = &self.plant.mode;
-            let [a, b] =
-                complementarity::guards(M::SWITCHES[i].kind, mode.phase(i), mode.a_drives(i), v);
+            let [a, b] = complementarity::guards(&M::SWITCHES[i], mode.phase(i), mode.branch(i), v);
             g.push(a);
             g.push(b);
         }
@@ -528,7 +527,9 @@ pub fn simulate<M: Model<N>, const N: usize>(
         )?;
         for i in 0..nsw {
             let (a, b) = (before.phase(i), after.phase(i));
-            let drive = before.a_drives(i) != after.a_drives(i);
+            // A backlash's piece of law is a kink of its force, not an event.
+            let drive =
+                M::SWITCHES[i].kind == SwitchKind::Lossy && before.a_drives(i) != after.a_drives(i);
             if a != b || drive {
                 traj.events.push(Event {
                     t,

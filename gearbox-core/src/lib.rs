@@ -58,6 +58,7 @@ pub mod dopri5;
 pub mod dormand_prince;
 pub mod hybrid;
 pub mod illinois;
+pub mod initial;
 pub mod lu;
 pub mod ode45;
 pub mod reference_problems;
@@ -112,8 +113,8 @@ pub use verify::{
 };
 
 pub use derivatives::{
-    energy_residual, energy_residual_in, jacobian_u, jacobian_u_in, jacobian_x, jacobian_x_in, output_row, rhs,
-    sensitivity,
+    energy_residual, energy_residual_in, jacobian_u, jacobian_u_in, jacobian_x, jacobian_x_in,
+    output_row, rhs, sensitivity,
 };
 pub use model::{
     Equations, MAX_SWITCHES, Model, Phase, Power, Spring, Structure, SwitchInfo, SwitchKind,
@@ -127,6 +128,7 @@ pub use complementarity::{ModeError, ModeOptions};
 pub use hybrid::{
     Event, EventKind, Method, SignalPlant, SimError, SimOptions, Trajectory, simulate,
 };
+pub use initial::{InitialError, initial_state, initial_state_from};
 pub use system::{FnSystem, OdeSystem, Plant};
 
 #[doc(no_inline)]
@@ -146,7 +148,7 @@ pub mod __private {
     pub use crate::params::{
         ParamError, ParamInfo, ParamKind, ParamSet, check_expression, check_param,
     };
-    pub use crate::switching::{natural_phase, switch_values_of};
+    pub use crate::switching::{backlash_branch, natural_phase, switch_values_of};
     pub use core::{
         clone::Clone, default::Default, fmt::Debug, marker::Copy, option::Option, result::Result,
         stringify,

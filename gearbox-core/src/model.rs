@@ -121,6 +121,9 @@ pub struct SwitchInfo {
     pub name: &'static str,
     /// Its kind.
     pub kind: SwitchKind,
+    /// A backlash whose damping is limited by its spring torque (`contact: limited`);
+    /// `false` for every other element.
+    pub limited: bool,
 }
 
 /// The phase of one switching element.
@@ -140,13 +143,16 @@ pub enum Phase {
 }
 
 /// The discrete state of a variant: one [`Phase`] per switching element (in the order of
-/// [`Model::SWITCHES`]) and, for a lossy mesh, which side drives.
+/// [`Model::SWITCHES`]) and a branch of its law within the phase: for a lossy mesh which
+/// side drives (0: gear `a`, power flowing a → b; 1: gear `b`), for a backlash in contact
+/// which piece of its contact law acts (0: spring plus damper; 1: clipped at zero, or, with
+/// `contact: limited`, twice the spring torque; 2: clipped), so that the equations are smooth
+/// within a mode and every kink is an event.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub struct SwitchMode {
     len: u8,
     phase: [Phase; MAX_SWITCHES],
-    /// Lossy meshes: `true` when gear `a` drives (power flows a → b).
-    a_drives: [bool; MAX_SWITCHES],
+    branch: [u8; MAX_SWITCHES],
 }
 
 impl Default for SwitchMode {
@@ -161,7 +167,7 @@ impl SwitchMode {
         SwitchMode {
             len: n.min(MAX_SWITCHES) as u8,
             phase: [Phase::Forward; MAX_SWITCHES],
-            a_drives: [true; MAX_SWITCHES],
+            branch: [0; MAX_SWITCHES],
         }
     }
 
@@ -188,16 +194,27 @@ impl SwitchMode {
         }
     }
 
-    /// Lossy mesh `i`: whether gear `a` drives.
+    /// Lossy mesh `i`: whether gear `a` drives (branch 0).
     #[inline]
     pub fn a_drives(&self, i: usize) -> bool {
-        self.a_drives.get(i).copied().unwrap_or(true)
+        self.branch(i) == 0
     }
 
     /// Set which side of lossy mesh `i` drives.
     pub fn set_a_drives(&mut self, i: usize, a: bool) {
+        self.set_branch(i, if a { 0 } else { 1 });
+    }
+
+    /// The branch of element `i`'s law (see the type's documentation).
+    #[inline]
+    pub fn branch(&self, i: usize) -> u8 {
+        self.branch.get(i).copied().unwrap_or(0)
+    }
+
+    /// Set the branch of element `i`.
+    pub fn set_branch(&mut self, i: usize, b: u8) {
         if i < self.len() {
-            self.a_drives[i] = a;
+            self.branch[i] = b;
         }
     }
 
@@ -223,7 +240,8 @@ pub struct SwitchValues {
     /// referred to gear `a` (the one stuck would need, when stuck); backlash: the contact
     /// force.
     pub force: f64,
-    /// Kinetic (sliding) capacity at this slip speed, ≥ 0.
+    /// Kinetic (sliding) capacity at this slip speed, ≥ 0; backlash: the spring's part of
+    /// the contact force.
     pub kinetic: f64,
     /// When stuck, the element holds while `lower ≤ force ≤ upper` (a clutch `±` its static
     /// capacity; a freewheel `[−overrun capacity, +∞)`; a lossy mesh the band its efficiencies
@@ -233,7 +251,8 @@ pub struct SwitchValues {
     pub upper: f64,
     /// Clutch: engaged (static capacity > 0); otherwise free.
     pub engaged: bool,
-    /// Lossy mesh: the tooth force's sign decides which side drives (`> 0`: gear `a`).
+    /// Lossy mesh: the torque gear `a` receives, whose sign along the motion decides which
+    /// side drives; backlash: the damper's part of the contact force.
     pub drive: f64,
     /// Backlash: half the play.
     pub half_gap: f64,
@@ -280,6 +299,15 @@ pub trait Model<const N: usize>: Copy + Default + core::fmt::Debug + Send + Sync
 
     /// Reflected inertias and linear springs, for undamped modal analysis.
     fn structure(&self, p: &[f64]) -> Structure;
+
+    /// Named linear quantities of the state, each a row over the states: `speed(BODY)` for
+    /// every body (a body joined to others turns at a combination of its block's
+    /// coordinates) and `deflection(ELEMENT)` for every spring (one that closes a loop is a
+    /// combination of the deflection states). Initial states are given by these names.
+    fn quantities(&self, p: &[f64]) -> Vec<(&'static str, Vec<(usize, f64)>)> {
+        let _ = p;
+        Vec::new()
+    }
 
     /// The switching elements (clutches, brakes, freewheels, lossy meshes, backlash
     /// contacts), in declaration order; empty for a smooth model.

@@ -4,6 +4,20 @@
 
 use crate::model::{Phase, SwitchKind, SwitchValues};
 
+/// The branch of a backlash's contact law in contact `dir` (+1 forward, −1 backward) from
+/// its spring and damper parts (signed): 0 spring plus damper; 1 clipped (or, `limited`,
+/// twice the spring's: its damper exceeds its spring); 2 clipped (`limited`).
+pub fn backlash_branch(limited: bool, dir: f64, spring: f64, damper: f64) -> u8 {
+    let (s, d) = (dir * spring, dir * damper);
+    match (limited, s + d > 0.0) {
+        (false, true) => 0,
+        (false, false) => 1,
+        (true, false) => 2,
+        (true, true) if d <= s => 0,
+        (true, true) => 1,
+    }
+}
+
 /// The phase a state suggests without history: sliding in the direction of the slip, stuck
 /// at zero slip, free without capacity (a clutch); a freewheel is locked unless overrun.
 pub fn natural_phase(kind: SwitchKind, slip: f64, kinetic: f64, holding: f64) -> Phase {
@@ -68,6 +82,20 @@ pub fn switch_values_of(kind: SwitchKind, v: [f64; 6]) -> SwitchValues {
             engaged: true,
             drive: t,
             half_gap: 0.0,
+        };
+    }
+    if kind == SwitchKind::Backlash {
+        // [d, ḋ, contact force, spring part, half gap, damper part].
+        return SwitchValues {
+            slip,
+            slip_rate,
+            force,
+            kinetic,
+            lower: f64::NEG_INFINITY,
+            upper: f64::INFINITY,
+            engaged: true,
+            drive: extra,
+            half_gap: holding,
         };
     }
     let (lower, upper, engaged, half_gap) = match kind {

@@ -3,7 +3,7 @@
 use std::path::Path;
 
 use super::{CliError, set};
-use gearbox::Model;
+use gearbox::{Model, Signal};
 
 /// Which model and variant, with parameter overrides.
 #[derive(clap::Args, Debug, Clone)]
@@ -16,9 +16,76 @@ pub struct ModelArgs {
     /// Parameter override `NAME=VALUE` (repeatable).
     #[arg(long = "set", value_name = "NAME=VALUE")]
     pub set: Vec<String>,
-    /// Value of another input, `NAME=VALUE` (repeatable); inputs not given are 0.
-    #[arg(long = "input", value_name = "NAME=VALUE")]
+    /// An input as a signal of time, `NAME=SIGNAL` (repeatable; a number is a constant; see
+    /// the grammar below for `simulate`); inputs not given are 0.
+    #[arg(long = "input", value_name = "NAME=SIGNAL")]
     pub input: Vec<String>,
+}
+
+/// Parse one `--input NAME=SIGNAL` into the input's index and signal.
+fn input_signal<M: Model<N>, const N: usize>(s: &str) -> Result<(usize, Signal), CliError> {
+    let (name, value) = s
+        .split_once('=')
+        .ok_or_else(|| CliError::Usage(format!("--input expects NAME=SIGNAL, got `{s}`")))?;
+    let i = M::INPUTS
+        .iter()
+        .position(|n| *n == name.trim())
+        .ok_or_else(|| {
+            CliError::Usage(format!(
+                "model `{}` has no input `{}` (inputs: {})",
+                M::TRAIN,
+                name.trim(),
+                M::INPUTS.join(", ")
+            ))
+        })?;
+    let sig = Signal::parse(value.trim(), Path::new("."))
+        .map_err(|e| CliError::Usage(format!("--input {}: {e}", name.trim())))?;
+    Ok((i, sig))
+}
+
+/// One signal per input: the first from `first` (`--torque`, a step at t = 0) if given,
+/// every other from `--input`, the rest 0.
+pub fn signals<M: Model<N>, const N: usize>(
+    a: &ModelArgs,
+    first: Option<f64>,
+    first_flag: &str,
+) -> Result<Vec<Signal>, CliError> {
+    let mut out = vec![Signal::Constant(0.0); M::INPUTS.len()];
+    if let Some(t) = first {
+        if !t.is_finite() {
+            return Err(CliError::Usage(format!(
+                "{first_flag} {t} is not a finite number"
+            )));
+        }
+        match out.first_mut() {
+            Some(s) => *s = Signal::Constant(t),
+            None => {
+                return Err(CliError::Usage(format!(
+                    "model `{}` has no input for {first_flag}",
+                    M::TRAIN
+                )));
+            }
+        }
+    }
+    let mut given = vec![false; M::INPUTS.len()];
+    for s in &a.input {
+        let (i, sig) = input_signal::<M, N>(s)?;
+        if i == 0 && first.is_some() {
+            return Err(CliError::Usage(format!(
+                "input `{}` is set by {first_flag}; give one of them",
+                M::INPUTS[0]
+            )));
+        }
+        if given[i] {
+            return Err(CliError::Usage(format!(
+                "input `{}` is given twice",
+                M::INPUTS[i]
+            )));
+        }
+        given[i] = true;
+        out[i] = sig;
+    }
+    Ok(out)
 }
 
 /// The validated parameters of `M` with the overrides applied.
@@ -28,58 +95,26 @@ pub fn params<M: Model<N>, const N: usize>(a: &ModelArgs) -> Result<M::Params, C
     Ok(p)
 }
 
-/// The input vector: the first input is `first` (the torque), others from `--input`.
+/// The input vector of an operating point: the first input is `first` (`--at`), others from
+/// `--input`, which must then be constant.
 pub fn inputs<M: Model<N>, const N: usize>(
     a: &ModelArgs,
     first: f64,
     first_flag: &str,
 ) -> Result<Vec<f64>, CliError> {
-    if !first.is_finite() {
-        return Err(CliError::Usage(format!(
-            "{first_flag} {first} is not a finite number"
-        )));
-    }
-    let mut u = vec![0.0; M::INPUTS.len()];
-    if let Some(u0) = u.first_mut() {
-        *u0 = first;
-    }
-    for s in &a.input {
-        let (name, value) = s
-            .split_once('=')
-            .ok_or_else(|| CliError::Usage(format!("--input expects NAME=VALUE, got `{s}`")))?;
-        let i = M::INPUTS
-            .iter()
-            .position(|n| *n == name.trim())
-            .ok_or_else(|| {
-                CliError::Usage(format!(
-                    "model `{}` has no input `{}` (inputs: {})",
-                    M::TRAIN,
-                    name.trim(),
-                    M::INPUTS.join(", ")
-                ))
-            })?;
-        if i == 0 {
-            return Err(CliError::Usage(format!(
-                "input `{}` is set by {first_flag}",
-                M::INPUTS[0]
-            )));
-        }
-        let v: f64 = value.trim().parse().map_err(|_| {
-            CliError::Usage(format!(
-                "--input {}: `{}` is not a number",
-                name.trim(),
-                value.trim()
-            ))
-        })?;
-        if !v.is_finite() {
-            return Err(CliError::Usage(format!(
-                "--input {}: {v} is not finite",
-                name.trim()
-            )));
-        }
-        u[i] = v;
-    }
-    Ok(u)
+    let sig = signals::<M, N>(a, Some(first), first_flag)?;
+    sig.iter()
+        .zip(M::INPUTS)
+        .map(|(s, name)| {
+            if s.is_constant() {
+                Ok(s.value(0.0))
+            } else {
+                Err(CliError::Usage(format!(
+                    "--input {name}: an operating point needs a constant value, not the signal `{s}`"
+                )))
+            }
+        })
+        .collect()
 }
 
 /// The output index: the named one, else `twist` if declared, else the first.

@@ -1,4 +1,5 @@
-//! `gearbox simulate MODEL --torque T`: a step from rest, with the output's metrics.
+//! `gearbox simulate MODEL`: a run with input signals from rest, a given state or an
+//! equilibrium, with the events of the switching elements and the output's metrics.
 
 use nalgebra::SVector;
 use serde_json::json;
@@ -6,9 +7,9 @@ use serde_json::json;
 use super::common::{self, ModelArgs};
 use super::{CliError, print_json};
 use gearbox::{
-    Dopri5Options, EquilibriumOptions, Model, Ode45Options, ParamSet, Plant, RodasOptions,
-    Solution, StepInfoOptions, VariantVisitor, dopri5, equilibrium, ode45, report_metrics, rodas,
-    stepinfo,
+    Dopri5Options, EquilibriumOptions, Method, Model, Ode45Options, ParamSet, RodasOptions, Signal,
+    SimOptions, StepInfoOptions, SwitchMode, Trajectory, VariantVisitor, equilibrium,
+    initial_state_from, report_metrics, simulate as run_sim, stepinfo,
 };
 
 /// The solvers `--solver` takes.
@@ -24,12 +25,25 @@ pub enum Solver {
 }
 
 #[derive(clap::Args, Debug)]
+#[command(after_long_help = gearbox::Signal::grammar())]
 pub struct Args {
     #[command(flatten)]
     pub model: ModelArgs,
-    /// Step torque applied at t = 0 to the first input (N·m).
+    /// Step torque applied at t = 0 to the first input (N·m); the same as `--input FIRST=T`.
     #[arg(long, allow_hyphen_values = true)]
-    pub torque: f64,
+    pub torque: Option<f64>,
+    /// An initial value `NAME=VALUE` (repeatable): a state as `gearbox models` lists it,
+    /// `speed(BODY)` for any body or `deflection(ELEMENT)` for any spring; the rest 0 (or, with
+    /// --from-equilibrium, the equilibrium's).
+    #[arg(
+        long = "initial",
+        value_name = "NAME=VALUE",
+        allow_hyphen_values = true
+    )]
+    pub initial: Vec<String>,
+    /// Start at the equilibrium of the inputs' values at t = 0.
+    #[arg(long)]
+    pub from_equilibrium: bool,
     /// Solver.
     #[arg(long, value_enum, default_value = "ode45")]
     pub solver: Solver,
@@ -40,18 +54,18 @@ pub struct Args {
     #[arg(long)]
     pub atol: Option<f64>,
     /// End time (s).
-    #[arg(long, default_value_t = 5.0)]
+    #[arg(long, default_value_t = 5.0, allow_hyphen_values = true)]
     pub t_end: f64,
     /// Output (default `twist` where declared, else the model's first).
     #[arg(long)]
     pub output: Option<String>,
-    /// Also report the state interpolated at these times, `t1,t2,…` (dense output).
+    /// Also report the state and every output interpolated at these times, `t1,t2,…`.
     #[arg(long)]
     pub times: Option<String>,
     /// Write the samples to this CSV file (header row with units).
     #[arg(long)]
     pub csv: Option<std::path::PathBuf>,
-    /// Write a plot of the output against time to this SVG file.
+    /// Write a plot of the output against time to this SVG file (events marked).
     #[arg(long)]
     pub svg: Option<std::path::PathBuf>,
     /// Machine-readable output.
@@ -77,7 +91,7 @@ pub fn csv_text<M: Model<N>, const N: usize>(r: &Run<N>) -> Result<String, CliEr
     });
     let bad = |e: csv::Error| CliError::Failed(format!("CSV: {e}"));
     w.write_record(&header).map_err(bad)?;
-    for ((t, x), y) in r.sol.t.iter().zip(&r.sol.x).zip(&r.y) {
+    for ((t, x), y) in r.traj.t.iter().zip(&r.traj.x).zip(&r.y) {
         let mut row = vec![format!("{t:e}")];
         row.extend(x.iter().map(|v| format!("{v:e}")));
         row.push(format!("{y:e}"));
@@ -88,17 +102,44 @@ pub fn csv_text<M: Model<N>, const N: usize>(r: &Run<N>) -> Result<String, CliEr
         .and_then(|b| String::from_utf8(b).map_err(|e| CliError::Failed(e.to_string())))
 }
 
-/// The SVG plot of the output against time.
+/// What the inputs are, for titles: `tm = 30` or `t_e = sine(…)`.
+fn inputs_text<M: Model<N>, const N: usize>(signals: &[Signal]) -> String {
+    M::INPUTS
+        .iter()
+        .zip(signals)
+        .map(|(n, s)| format!("{n} = {s}"))
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
+/// The SVG plot of the output against time, with the events marked on the curve.
 pub fn svg_text<M: Model<N>, const N: usize>(r: &Run<N>, a: &Args) -> Result<String, CliError> {
-    use gearbox::plot::{LINE_CHART_SIZE, LineChart, Series, line_chart};
+    use gearbox::plot::{LINE_CHART_SIZE, LineChart, Marker, Series, line_chart};
     let name = M::OUTPUTS[r.output];
     let unit = M::OUTPUT_UNITS.get(r.output).copied().unwrap_or("");
+    let markers = r
+        .traj
+        .events
+        .iter()
+        .map(|e| {
+            let k = r
+                .traj
+                .t
+                .partition_point(|t| *t < e.t)
+                .min(r.y.len().saturating_sub(1));
+            Marker {
+                x: e.t,
+                y: r.y.get(k).copied().unwrap_or(0.0),
+                label: format!("{} {}", e.name, e.kind.name()),
+            }
+        })
+        .collect();
     let chart = LineChart {
         title: format!(
-            "{} / {}: step of {} N·m from rest",
+            "{} / {}: {}",
             M::TRAIN,
             M::VARIANT,
-            a.torque
+            inputs_text::<M, N>(&r.signals)
         ),
         x_label: "Time (s)".into(),
         y_label: if unit.is_empty() {
@@ -108,30 +149,78 @@ pub fn svg_text<M: Model<N>, const N: usize>(r: &Run<N>, a: &Args) -> Result<Str
         },
         series: vec![Series::new(
             format!("{name}, {:?}", a.solver).to_lowercase(),
-            r.sol.t.clone(),
+            r.traj.t.clone(),
             r.y.clone(),
         )],
         log_x: false,
         log_y: false,
-        markers: Vec::new(),
+        markers,
     };
     line_chart(&chart, LINE_CHART_SIZE.0, LINE_CHART_SIZE.1)
         .map_err(|e| CliError::Failed(format!("plot: {e}")))
 }
 
+/// A state and every declared output at a time.
+pub struct Sample<const N: usize> {
+    pub t: f64,
+    pub x: SVector<f64, N>,
+    pub outputs: Vec<f64>,
+}
+
 /// A finished simulation of one variant.
 pub struct Run<const N: usize> {
-    pub sol: Solution<N>,
+    pub traj: Trajectory<N>,
+    pub signals: Vec<Signal>,
     pub output: usize,
     pub y: Vec<f64>,
-    pub samples: Vec<(f64, SVector<f64, N>)>,
+    pub samples: Vec<Sample<N>>,
     pub y_final: f64,
+}
+
+/// Every declared output at a state.
+fn outputs<M: Model<N>, const N: usize>(
+    m: &M,
+    p: &[f64],
+    signals: &[Signal],
+    t: f64,
+    x: &SVector<f64, N>,
+    mode: &SwitchMode,
+) -> Vec<f64> {
+    let u: Vec<f64> = signals.iter().map(|s| s.value(t)).collect();
+    (0..M::OUTPUTS.len())
+        .map(|i| m.output_in(i, p, &x.data.0[0], &u, mode))
+        .collect()
+}
+
+/// `NAME=VALUE` pairs of `--initial`.
+fn initial_values(list: &[String]) -> Result<Vec<(String, f64)>, CliError> {
+    list.iter()
+        .map(|s| {
+            let (name, value) = s.split_once('=').ok_or_else(|| {
+                CliError::Usage(format!("--initial expects NAME=VALUE, got `{s}`"))
+            })?;
+            let v: f64 = value.trim().parse().map_err(|_| {
+                CliError::Usage(format!(
+                    "--initial {}: `{}` is not a number",
+                    name.trim(),
+                    value.trim()
+                ))
+            })?;
+            if !v.is_finite() {
+                return Err(CliError::Usage(format!(
+                    "--initial {}: {v} is not finite",
+                    name.trim()
+                )));
+            }
+            Ok((name.trim().to_string(), v))
+        })
+        .collect()
 }
 
 /// Run the simulation `a` asks for on the concrete variant `M`.
 pub fn simulate<M: Model<N>, const N: usize>(m: M, a: &Args) -> Result<Run<N>, CliError> {
     let params = common::params::<M, N>(&a.model)?;
-    let u = common::inputs::<M, N>(&a.model, a.torque, "--torque")?;
+    let signals = common::signals::<M, N>(&a.model, a.torque, "--torque")?;
     let output = common::output(&m, a.output.as_deref())?;
     if !(a.t_end.is_finite() && a.t_end > 0.0) {
         return Err(CliError::Usage(format!(
@@ -162,67 +251,113 @@ pub fn simulate<M: Model<N>, const N: usize>(m: M, a: &Args) -> Result<Run<N>, C
             a.t_end
         )));
     }
+    let initial = initial_values(&a.initial)?;
     let p = params.values();
-    let plant = Plant::new(m, p.clone(), u.clone());
-    let x0 = SVector::<f64, N>::zeros();
-    let dense = times.is_some();
-    let sol = match a.solver {
+    let u0: Vec<f64> = signals.iter().map(|s| s.value(0.0)).collect();
+    let base = if a.from_equilibrium {
+        equilibrium(&m, &params, &u0, &EquilibriumOptions::default())
+            .map_err(|e| {
+                CliError::Failed(format!(
+                    "{} / {}: --from-equilibrium: {e}",
+                    M::TRAIN,
+                    M::VARIANT
+                ))
+            })?
+            .x
+    } else {
+        SVector::<f64, N>::zeros()
+    };
+    let x0 = initial_state_from(&m, &p, &base, &initial)
+        .map_err(|e| CliError::Usage(format!("--initial: {e}")))?;
+    let method = match a.solver {
         Solver::Ode45 => {
             let d = Ode45Options::matlab();
-            let o = Ode45Options {
+            Method::Ode45(Ode45Options {
                 rtol: a.rtol.unwrap_or(d.rtol),
                 atol: a.atol.unwrap_or(d.atol),
-                dense_output: dense,
                 ..d
-            };
-            ode45(&plant, 0.0, a.t_end, x0, &o)
+            })
         }
         Solver::Dopri5 => {
             let d = Dopri5Options::default();
-            let o = Dopri5Options {
-                dense_output: dense,
-                ..Dopri5Options::with_tolerances(a.rtol.unwrap_or(d.rtol), a.atol.unwrap_or(d.atol))
-            };
-            dopri5(&plant, 0.0, a.t_end, x0, &o)
+            Method::Dopri5(Dopri5Options::with_tolerances(
+                a.rtol.unwrap_or(d.rtol),
+                a.atol.unwrap_or(d.atol),
+            ))
         }
         Solver::Stiff => {
             let d = RodasOptions::default();
-            let o = RodasOptions {
-                dense_output: dense,
-                ..RodasOptions::with_tolerances(a.rtol.unwrap_or(d.rtol), a.atol.unwrap_or(d.atol))
-            };
-            rodas(&plant, 0.0, a.t_end, x0, &o)
+            Method::Rodas(RodasOptions::with_tolerances(
+                a.rtol.unwrap_or(d.rtol),
+                a.atol.unwrap_or(d.atol),
+            ))
         }
-    }
-    .map_err(|e| CliError::Failed(format!("{} / {}: {e}", M::TRAIN, M::VARIANT)))?;
-    let y: Vec<f64> = sol
-        .x
-        .iter()
-        .map(|x| m.output(output, &p, &x.data.0[0]))
-        .collect();
-    let samples = match (&times, &sol.dense) {
-        (Some(ts), Some(d)) => ts
-            .iter()
-            .map(|&t| (t, d.eval(t).unwrap_or_else(|| SVector::repeat(f64::NAN))))
-            .collect(),
-        _ => Vec::new(),
     };
-    // The final value for stepinfo: the output at the equilibrium, when there is one.
-    let y_final = equilibrium(
-        &m,
-        &params,
-        &u,
-        &EquilibriumOptions::from_guess(*sol.x.last().unwrap_or(&x0)),
-    )
-    .map(|e| m.output(output, &p, &e.x.data.0[0]))
-    .unwrap_or_else(|_| y.last().copied().unwrap_or(f64::NAN));
+    let opts = SimOptions {
+        method,
+        ..SimOptions::default()
+    };
+    let traj = run_sim(&m, &p, &signals, 0.0, a.t_end, x0, &opts)
+        .map_err(|e| CliError::Failed(format!("{} / {}: {e}", M::TRAIN, M::VARIANT)))?;
+    let y: Vec<f64> = (0..traj.t.len())
+        .map(|i| {
+            let u: Vec<f64> = signals.iter().map(|s| s.value(traj.t[i])).collect();
+            m.output_in(output, &p, &traj.x[i].data.0[0], &u, &traj.mode_at(i))
+        })
+        .collect();
+    let samples = match &times {
+        Some(ts) => ts
+            .iter()
+            .map(|&t| {
+                let (x, mode) = traj.sample(t).unwrap_or((
+                    SVector::repeat(f64::NAN),
+                    SwitchMode::new(M::SWITCHES.len()),
+                ));
+                let outputs = outputs(&m, &p, &signals, t, &x, &mode);
+                Sample { t, x, outputs }
+            })
+            .collect(),
+        None => (0..traj.t.len())
+            .map(|i| Sample {
+                t: traj.t[i],
+                x: traj.x[i],
+                outputs: outputs(&m, &p, &signals, traj.t[i], &traj.x[i], &traj.mode_at(i)),
+            })
+            .collect(),
+    };
+    // The final value for stepinfo: the output at the equilibrium of the final inputs, when
+    // there is one.
+    let x_end = *traj.x.last().unwrap_or(&x0);
+    let u_end: Vec<f64> = signals.iter().map(|s| s.value(a.t_end)).collect();
+    let y_final = equilibrium(&m, &params, &u_end, &EquilibriumOptions::from_guess(x_end))
+        .map(|e| {
+            let mode = traj.mode_at(traj.t.len().saturating_sub(1));
+            m.output_in(output, &p, &e.x.data.0[0], &u_end, &mode)
+        })
+        .unwrap_or_else(|_| y.last().copied().unwrap_or(f64::NAN));
     Ok(Run {
-        sol,
+        traj,
+        signals,
         output,
         y,
         samples,
         y_final,
     })
+}
+
+/// The samples with each repeated time (a switch) kept once, its later value.
+fn strictly_increasing(t: &[f64], y: &[f64]) -> (Vec<f64>, Vec<f64>) {
+    let (mut ot, mut oy): (Vec<f64>, Vec<f64>) =
+        (Vec::with_capacity(t.len()), Vec::with_capacity(t.len()));
+    for (ti, yi) in t.iter().zip(y) {
+        if ot.last().is_some_and(|l| *l >= *ti) {
+            ot.pop();
+            oy.pop();
+        }
+        ot.push(*ti);
+        oy.push(*yi);
+    }
+    (ot, oy)
 }
 
 struct Visit<'a>(&'a Args);
@@ -241,9 +376,11 @@ impl VariantVisitor for Visit<'_> {
             gearbox::output::write_atomic(path, svg_text::<M, N>(&r, a)?.as_bytes())
                 .map_err(|e| CliError::Failed(e.to_string()))?;
         }
-        let rep = report_metrics(&r.sol.t, &r.y).map_err(|e| CliError::Failed(e.to_string()))?;
-        let si = stepinfo(&r.sol.t, &r.y, r.y_final, &StepInfoOptions::default()).ok();
-        let st = r.sol.stats;
+        // The metrics take one value per time: at a switch (a repeated time) the later one.
+        let (mt, my) = strictly_increasing(&r.traj.t, &r.y);
+        let rep = report_metrics(&mt, &my).map_err(|e| CliError::Failed(e.to_string()))?;
+        let si = stepinfo(&mt, &my, r.y_final, &StepInfoOptions::default()).ok();
+        let st = r.traj.stats;
         let out_name = M::OUTPUTS[r.output];
         if a.json {
             let stepinfo = si.map(|s| {
@@ -251,34 +388,56 @@ impl VariantVisitor for Visit<'_> {
                        "settling_min": s.settling_min, "settling_max": s.settling_max, "overshoot": s.overshoot,
                        "undershoot": s.undershoot, "peak": s.peak, "peak_time": s.peak_time, "steady_state": r.y_final})
             });
-            let mut v = json!({
+            let events: Vec<_> = r
+                .traj
+                .events
+                .iter()
+                .map(|e| json!({"t": e.t, "element": e.name, "kind": e.kind.name(),
+                                "from": format!("{:?}", e.from).to_lowercase(), "to": format!("{:?}", e.to).to_lowercase()}))
+                .collect();
+            let samples: Vec<_> = r
+                .samples
+                .iter()
+                .map(|s| {
+                    let outs: serde_json::Map<String, serde_json::Value> = M::OUTPUTS
+                        .iter()
+                        .zip(&s.outputs)
+                        .map(|(n, v)| (n.to_string(), json!(v)))
+                        .collect();
+                    json!({"t": s.t, "x": s.x.as_slice(), "outputs": outs})
+                })
+                .collect();
+            let v = json!({
                 "model": M::TRAIN, "variant": M::VARIANT, "output_name": out_name, "state_names": M::STATES.as_slice(),
-                "t": r.sol.t,
-                "states": r.sol.x.iter().map(|x| x.as_slice().to_vec()).collect::<Vec<_>>(),
+                "inputs": M::INPUTS.iter().zip(&r.signals).map(|(n, s)| (n.to_string(), json!(s.to_string()))).collect::<serde_json::Map<_, _>>(),
+                "initial_state": r.traj.x.first().map(|x| x.as_slice().to_vec()),
+                "t": r.traj.t,
+                "states": r.traj.x.iter().map(|x| x.as_slice().to_vec()).collect::<Vec<_>>(),
                 "output": r.y,
+                "events": events,
+                "samples": samples,
                 "metrics": {
                     "report": {"steady_state": rep.steady_state, "overshoot": rep.overshoot, "period": rep.period,
                                "peaks": rep.peak_times.iter().zip(&rep.peak_values).map(|(t, y)| json!({"t": t, "y": y})).collect::<Vec<_>>()},
                     "stepinfo": stepinfo,
                 },
                 "stats": {"steps": st.steps, "failed": st.rejected, "rhs_evals": st.rhs_evals, "jacobian_evals": st.jacobian_evals,
-                          "lu_decompositions": st.lu_decompositions, "points": st.points},
+                          "lu_decompositions": st.lu_decompositions, "points": st.points, "segments": r.traj.segments.len()},
             });
-            if !r.samples.is_empty() {
-                v["samples"] = json!(
-                    r.samples
-                        .iter()
-                        .map(|(t, x)| json!({"t": t, "x": x.as_slice()}))
-                        .collect::<Vec<_>>()
-                );
-            }
             return print_json(&v);
         }
         outln!(
-            "{} / {}: step of {} N·m from rest, {} on [0, {}] s",
+            "{} / {}: {} from {}, {} on [0, {}] s",
             M::TRAIN,
             M::VARIANT,
-            a.torque,
+            inputs_text::<M, N>(&r.signals),
+            if a.from_equilibrium {
+                "equilibrium"
+            } else if a.initial.is_empty() {
+                "rest"
+            } else {
+                "the given state"
+            },
             format!("{:?}", a.solver).to_lowercase(),
             a.t_end
         );
@@ -290,6 +449,25 @@ impl VariantVisitor for Visit<'_> {
             st.jacobian_evals,
             st.points
         );
+        if !r.traj.events.is_empty() {
+            outln!("  events ({}):", r.traj.events.len());
+            for e in r.traj.events.iter().take(20) {
+                outln!(
+                    "    t = {:<14.9} {:<12} {:<14} {:?} → {:?}",
+                    e.t,
+                    e.name,
+                    e.kind.name(),
+                    e.from,
+                    e.to
+                );
+            }
+            if r.traj.events.len() > 20 {
+                outln!(
+                    "    … {} more (--json lists them all)",
+                    r.traj.events.len() - 20
+                );
+            }
+        }
         outln!("  output {out_name}:");
         outln!(
             "    report metrics:   steady {:.6e}, overshoot {:.6e}, period {:.6} s ({} peaks)",
@@ -309,14 +487,16 @@ impl VariantVisitor for Visit<'_> {
                 r.y_final
             );
         }
-        if let Some(x) = r.sol.x.last() {
+        if let Some(x) = r.traj.x.last() {
             outln!("  final state:");
             for (n, v) in M::STATES.iter().zip(x.iter()) {
                 outln!("    {n:<24} {v:.6e}");
             }
         }
-        for (t, x) in &r.samples {
-            outln!("  t = {t}: {:?}", x.as_slice());
+        if a.times.is_some() {
+            for s in &r.samples {
+                outln!("  t = {}: {:?}", s.t, s.x.as_slice());
+            }
         }
         Ok(())
     }

@@ -237,36 +237,35 @@ pub fn forces(train: &Train, v: &Variant) -> Forces {
             let damp = damper.clone().unwrap_or_else(Sym::zero).code();
             let (dc, hc) = (d.code(), half.code());
             let zero = quote!(<D as ::core::convert::From<f64>>::from(0.0));
-            let (on_fwd, on_bwd) = if play.limited {
-                (
-                    quote!(if __r.re() <= 0.0 { #zero } else if __s.re() < __c.re() { __s + __s } else { __r }),
-                    quote!(if __r.re() >= 0.0 { #zero } else if __s.re() > __c.re() { __s + __s } else { __r }),
-                )
+            // The piece of the contact law is the mode's branch: spring plus damper, clipped
+            // at zero (0, 1), or with `limited` the damper part limited by the spring part
+            // (0: s + d, 1: 2s, 2: 0); the mode logic keeps each piece's conditions.
+            let piece = if play.limited {
+                quote!(match mode.branch(#c) { 0 => __s + __c, 1 => __s + __s, _ => #zero })
             } else {
-                (
-                    quote!(if __r.re() > 0.0 { __r } else { #zero }),
-                    quote!(if __r.re() < 0.0 { __r } else { #zero }),
-                )
+                quote!(match mode.branch(#c) { 0 => __s + __c, _ => #zero })
             };
-            let (fid, sid) = (format_ident!("__f{}", i), format_ident!("__sp{}", i));
+            let (fid, sid, did) = (
+                format_ident!("__f{}", i),
+                format_ident!("__sp{}", i),
+                format_ident!("__dp{}", i),
+            );
             code.extend(quote! {
-                let (#fid, #sid): (D, D) = {
+                let (#fid, #sid, #did): (D, D, D) = {
                     let __h: D = #hc;
                     let __c: D = #damp;
                     match mode.phase(#c) {
                         #krate::__private::Phase::Forward => {
                             let __dl: D = #dc - __h;
                             let __s: D = #fwd;
-                            let __r: D = __s + __c;
-                            (#on_fwd, __s)
+                            (#piece, __s, __c)
                         }
                         #krate::__private::Phase::Backward => {
                             let __dl: D = #dc + __h;
                             let __s: D = #fwd;
-                            let __r: D = __s + __c;
-                            (#on_bwd, __s)
+                            (#piece, __s, __c)
                         }
-                        _ => (#zero, #zero),
+                        _ => (#zero, #zero, __c),
                     }
                 };
             });

@@ -148,10 +148,10 @@ pub fn switching(
             .map(|p| Sym::mul2(Sym::Num(0.5), train.value_sym(p.backlash)).code())
             .unwrap_or_else(|| zero.clone());
         let (sid, kid, hid, fid) = ids(c);
-        let eid = format_ident!("__f{}", e);
+        let (eid, spid) = (format_ident!("__f{}", e), format_ident!("__sp{}", e));
         swcode.extend(quote! {
             let #sid: D = #d;
-            let #kid: D = #zero;
+            let #kid: D = #spid;
             let #hid: D = #h;
             let #fid: D = #eid;
         });
@@ -332,7 +332,8 @@ pub fn switching(
             }
             SwitchRef::Backlash(e) => {
                 let r = f.rate[e].code();
-                quote!([#sid, #r, #fid, #kid, #hid, #zero])
+                let dp = format_ident!("__dp{}", e);
+                quote!([#sid, #r, #fid, #kid, #hid, #dp])
             }
             SwitchRef::Lossy(_) => {
                 let lv = format_ident!("__lossy_values{}", c);
@@ -415,17 +416,32 @@ pub fn switching(
                 for (c, kind) in [#(#kinds),*].into_iter().enumerate() {
                     m.set_phase(c, #krate::__private::natural_phase(kind, sw[c][0].re(), sw[c][3].re(), sw[c][4].re()));
                 }
+                // A backlash in contact: the piece of its law its state gives.
+                let (_, sw, _, _) = self.__switched(p, x, u, &m);
+                for (c, info) in <Self as #krate::__private::Model<#n>>::SWITCHES.iter().enumerate() {
+                    let dir = match m.phase(c) {
+                        #krate::__private::Phase::Forward => 1.0,
+                        #krate::__private::Phase::Backward => -1.0,
+                        _ => continue,
+                    };
+                    if info.kind == #krate::__private::SwitchKind::Backlash {
+                        m.set_branch(c, #krate::__private::backlash_branch(info.limited, dir, sw[c][3].re(), sw[c][5].re()));
+                    }
+                }
                 m
             }
         }
     };
     let infos = v.switches.iter().zip(&kinds).map(|(s, k)| {
-        let name = match *s {
-            SwitchRef::Friction(i) => train.switches[i].name.clone(),
-            SwitchRef::Lossy(i) => v.lossy[i].name.clone(),
-            SwitchRef::Backlash(e) => v.elements[e].name.clone(),
+        let (name, limited) = match *s {
+            SwitchRef::Friction(i) => (train.switches[i].name.clone(), false),
+            SwitchRef::Lossy(i) => (v.lossy[i].name.clone(), false),
+            SwitchRef::Backlash(e) => (
+                v.elements[e].name.clone(),
+                v.elements[e].play.is_some_and(|p| p.limited),
+            ),
         };
-        quote!(#krate::__private::SwitchInfo { name: #name, kind: #k })
+        quote!(#krate::__private::SwitchInfo { name: #name, kind: #k, limited: #limited })
     });
     let items = quote! {
         const SWITCHES: &'static [#krate::__private::SwitchInfo] = &[#(#infos),*];

@@ -84,6 +84,40 @@ fn structure(train: &Train, v: &Variant) -> TokenStream {
     }
 }
 
+/// `speed(BODY)` of every body and `deflection(ELEMENT)` of every spring as rows over the
+/// states (f64 code).
+fn quantities(train: &Train, v: &Variant) -> TokenStream {
+    let krate = &train.krate;
+    let mut rows = Vec::new();
+    for b in 0..train.bodies.len() {
+        let name = format!("speed({})", train.body_name(b));
+        let entries = v
+            .in_states(train, &[(b, Sym::one())])
+            .into_iter()
+            .map(|(s, k)| {
+                let c = k.code();
+                quote!((#s, #c))
+            });
+        rows.push(quote!((#name, #krate::__private::Vec::<(usize, f64)>::from([#(#entries),*]))));
+    }
+    for (i, e) in v.elements.iter().enumerate() {
+        let entries: Vec<TokenStream> = match v.roles.get(i) {
+            Some(Some(SpringRole::State(s))) => vec![quote!((#s, 1.0))],
+            Some(Some(SpringRole::Dependent(terms))) => terms
+                .iter()
+                .map(|(s, c)| {
+                    let c = c.sym.code();
+                    quote!((#s, #c))
+                })
+                .collect(),
+            _ => continue,
+        };
+        let name = format!("deflection({})", e.name);
+        rows.push(quote!((#name, #krate::__private::Vec::<(usize, f64)>::from([#(#entries),*]))));
+    }
+    quote!(#krate::__private::Vec::from([#(#rows),*]))
+}
+
 /// The identifier a named symbol binds in the generated code.
 fn code_name(s: &Sym) -> String {
     match s {
@@ -208,6 +242,7 @@ pub fn variant(train: &Train, v: &Variant) -> TokenStream {
         (sw.inherent, sw.items, sw.rhs)
     };
     let structure = structure(train, v);
+    let quantities = quantities(train, v);
     let doc = if v.doc.is_empty() {
         format!(
             "Variant `{}` of `{}`: {}.",
@@ -219,6 +254,7 @@ pub fn variant(train: &Train, v: &Variant) -> TokenStream {
         v.doc.clone()
     };
     let zeros = (0..n).map(|_| quote!(0.0));
+    let zeros2 = (0..n).map(|_| quote!(0.0));
 
     quote! {
         #[doc = #doc]
@@ -269,6 +305,13 @@ pub fn variant(train: &Train, v: &Variant) -> TokenStream {
                     derivatives: &[#(#deriv_text),*],
                     outputs: &[#(#out_text),*],
                 }
+            }
+
+            fn quantities(&self, p: &[f64]) -> #krate::__private::Vec<(&'static str, #krate::__private::Vec<(usize, f64)>)> {
+                type D = f64;
+                let x: [f64; #n] = [#(#zeros2),*];
+                #params #values #states #ratios
+                #quantities
             }
 
             fn structure(&self, p: &[f64]) -> #krate::__private::Structure {

@@ -431,3 +431,83 @@ fn the_energy_identity_holds_in_every_mode() {
     energy_in_every_mode(braked::Default, &[[0.0], [7.0]], &[12.0]);
     energy_in_every_mode(one_way::Default, &[[5.0, 5.0], [2.0, 6.0]], &[3.0]);
 }
+
+#[test]
+fn linearisation_in_a_mode_is_on_the_modes_own_states() {
+    use gearbox::models::lossy_pair::{self, Lossy};
+    use gearbox::{EquilibriumOptions, consistent_equilibrium, linearize_mode};
+    // Clutch pair at a torque the clutch holds: stuck, one state, (J_e + J_l) ω̇ = T − T_l0 − c_l ω.
+    let p = clutch_pair::Params::default();
+    let (eq, mode) = consistent_equilibrium(
+        &clutch_pair::Default,
+        &p,
+        &[40.0],
+        &EquilibriumOptions::default(),
+    )
+    .unwrap();
+    assert_eq!(mode.phase(0), Phase::Stuck);
+    assert_close(
+        eq.x[0],
+        (40.0 - p.t_l0) / p.c_l,
+        1e-12,
+        1.0,
+        "equilibrium speed",
+    );
+    let lin = linearize_mode(
+        &clutch_pair::Default,
+        &p,
+        &eq.x,
+        &[40.0],
+        "engine_speed",
+        &mode,
+    )
+    .unwrap();
+    assert_eq!(lin.states.len(), 1);
+    let j = p.j_e + p.j_l;
+    assert_close(lin.ss.a[(0, 0)], -p.c_l / j, 1e-14, 1.0, "A");
+    assert_close(lin.ss.b[(0, 0)], 1.0 / j, 1e-14, 1.0, "B");
+    // Slipping (engine faster): two states, the engine's free (its torque against the kinetic
+    // capacity, no drag), the load's with its drag.
+    let mut slipping = mode;
+    slipping.set_phase(0, Phase::Forward);
+    let x = SVector::from([100.0, 20.0]);
+    let lin = linearize_mode(
+        &clutch_pair::Default,
+        &p,
+        &x,
+        &[40.0],
+        "load_speed",
+        &slipping,
+    )
+    .unwrap();
+    assert_eq!(lin.states, vec![0, 1]);
+    assert_eq!(lin.ss.a[(0, 0)], 0.0);
+    assert_close(lin.ss.a[(1, 1)], -p.c_l / p.j_l, 1e-14, 1.0, "load pole");
+    // The clutch torque output in the stuck mode: D is the share of the engine torque it
+    // passes on, J_l/(J_e + J_l).
+    let lin = linearize_mode(
+        &clutch_pair::Default,
+        &p,
+        &eq.x,
+        &[40.0],
+        "clutch_torque",
+        &mode,
+    )
+    .unwrap();
+    assert_close(
+        lin.ss.d[(0, 0)],
+        p.j_l / j,
+        1e-12,
+        1.0,
+        "D of the clutch torque",
+    );
+    // Lossy pair rolling with gear a driving: τ = (η J_a + J_b ρ²)/(η c_a + c_b ρ²).
+    let q = lossy_pair::Params::default();
+    let (eq, mode) =
+        consistent_equilibrium(&Lossy, &q, &[2.0, 0.0], &EquilibriumOptions::default()).unwrap();
+    assert!(mode.a_drives(0) && mode.phase(0) == Phase::Forward);
+    let lin = linearize_mode(&Lossy, &q, &eq.x, &[2.0, 0.0], "speed_a", &mode).unwrap();
+    let rho = q.r_a / q.r_b;
+    let tau = (q.eta_f * q.j_a + q.j_b * rho * rho) / (q.eta_f * q.c_a + q.c_b * rho * rho);
+    assert_close(lin.ss.a[(0, 0)], -1.0 / tau, 1e-12, 1.0, "lossy pole");
+}

@@ -76,6 +76,7 @@ pub mod equilibrium;
 pub mod error;
 pub mod linear_step;
 pub mod linearize;
+pub mod linearize_mode;
 pub mod modal;
 pub mod polynomial;
 pub mod step_metrics;
@@ -98,6 +99,10 @@ pub use equilibrium::{Equilibrium, EquilibriumOptions, equilibrium, newton};
 pub use error::AnalysisError;
 pub use linear_step::{StepResponse, matlab_step_grid, report_step, step_response, zoh};
 pub use linearize::{StateSpace, linearize, linearize_at_equilibrium};
+pub use linearize_mode::{
+    ModeLinearization, consistent_equilibrium, describe as describe_mode, equilibrium_in_mode,
+    linearize_mode,
+};
 pub use modal::{DampedMode, ModalAnalysis, Mode, Normalization, damped_modes, undamped_modes};
 pub use polynomial::{Polynomial, eigenvalues};
 pub use step_metrics::report as report_metrics;

@@ -43,8 +43,27 @@ impl VariantVisitor for Visit<'_> {
         let failed = |e: gearbox::AnalysisError| {
             CliError::Failed(format!("{} / {}: {e}", M::TRAIN, M::VARIANT))
         };
-        let eq = equilibrium(&m, &params, &u, &EquilibriumOptions::default()).map_err(failed)?;
-        let ss = linearize(&m, &params, &eq.x, &u, M::OUTPUTS[out]).map_err(failed)?;
+        // A model with switching elements is linearised in the mode its equilibrium is
+        // consistent in, on that mode's own states (a stuck clutch joins two speeds).
+        let (eq, ss, mode, kept) = if M::SWITCHES.is_empty() {
+            let eq =
+                equilibrium(&m, &params, &u, &EquilibriumOptions::default()).map_err(failed)?;
+            let ss = linearize(&m, &params, &eq.x, &u, M::OUTPUTS[out]).map_err(failed)?;
+            (eq, ss, None, (0..N).collect::<Vec<usize>>())
+        } else {
+            let (eq, mode) =
+                gearbox::consistent_equilibrium(&m, &params, &u, &EquilibriumOptions::default())
+                    .map_err(failed)?;
+            let lin = gearbox::linearize_mode(&m, &params, &eq.x, &u, M::OUTPUTS[out], &mode)
+                .map_err(failed)?;
+            (
+                eq,
+                lin.ss,
+                Some(gearbox::describe_mode::<M, N>(&mode)),
+                lin.states,
+            )
+        };
+        let kept_names: Vec<&str> = kept.iter().map(|&i| M::STATES[i]).collect();
         let ss1 = ss.with_output(ss.c.clone(), ss.d.clone()).map_err(failed)?;
         let ss1 = if ss1.n_inputs() > 1 {
             gearbox::StateSpace::new(
@@ -78,6 +97,7 @@ impl VariantVisitor for Visit<'_> {
         if a.json {
             return print_json(&json!({
                 "model": M::TRAIN, "variant": M::VARIANT, "output": M::OUTPUTS[out], "inputs": M::INPUTS, "state_names": M::STATES.as_slice(),
+                "mode": mode, "linear_states": kept_names,
                 "equilibrium": {"x": eq.x.as_slice(), "u": u, "iterations": eq.iterations, "residual": eq.residual},
                 "a": rows(&ss.a), "b": rows(&ss.b), "c": rows(&ss.c), "d": rows(&ss.d),
                 "tf": {"num": tf.num().coeffs(), "den": tf.den().coeffs()},
@@ -101,6 +121,9 @@ impl VariantVisitor for Visit<'_> {
             eq.iterations,
             eq.residual
         );
+        if let Some(md) = &mode {
+            outln!("  mode: {md}; linear states: {}", kept_names.join(", "));
+        }
         outln!("  equilibrium:");
         for (n, v) in M::STATES.iter().zip(eq.x.iter()) {
             outln!("    {n:<24} {v:.6e}");

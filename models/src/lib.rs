@@ -7,6 +7,8 @@
 //!   `rigid` and `compliant`;
 //! * [`driveline`]: a rear-wheel-drive car in one gear with an `open` or `locked`
 //!   differential;
+//! * [`launch`]: the driveline with a friction clutch between engine and gearbox, for a
+//!   launch;
 //! * [`clutch_pair`]: an engine and a load joined by a friction clutch with stick–slip;
 //! * [`backlash_pair`]: a gear pair whose compliant mesh has backlash;
 //! * [`lossy_pair`]: a gear pair whose mesh efficiency follows the power flow;
@@ -17,6 +19,7 @@ mod backlash_pair_train;
 mod chain_train;
 mod clutch_pair_train;
 mod driveline_train;
+mod launch_train;
 mod lossy_pair_train;
 mod oscillator_train;
 mod planetary_train;
@@ -27,6 +30,7 @@ pub use backlash_pair_train::backlash_pair;
 pub use chain_train::{shaft10, shaft50, shaft200};
 pub use clutch_pair_train::clutch_pair;
 pub use driveline_train::driveline;
+pub use launch_train::launch;
 pub use lossy_pair_train::lossy_pair;
 pub use oscillator_train::oscillator;
 pub use planetary_train::planetary;
@@ -42,6 +46,7 @@ pub const TRAINS: &[TrainInfo] = &[
     two_stage::INFO,
     planetary::INFO,
     driveline::INFO,
+    launch::INFO,
     clutch_pair::INFO,
     backlash_pair::INFO,
     lossy_pair::INFO,
@@ -99,6 +104,7 @@ pub fn visit<V: VariantVisitor>(
         "two_stage" => two_stage::visit(v, visitor),
         "planetary" => planetary::visit(v, visitor),
         "driveline" => driveline::visit(v, visitor),
+        "launch" => launch::visit(v, visitor),
         "clutch_pair" => clutch_pair::visit(v, visitor),
         "backlash_pair" => backlash_pair::visit(v, visitor),
         "lossy_pair" => lossy_pair::visit(v, visitor),

@@ -378,7 +378,8 @@ impl VariantVisitor for Visit<'_> {
         }
         // The metrics take one value per time: at a switch (a repeated time) the later one.
         let (mt, my) = strictly_increasing(&r.traj.t, &r.y);
-        let rep = report_metrics(&mt, &my).map_err(|e| CliError::Failed(e.to_string()))?;
+        // The report's metrics need 11 samples at least (a very short run has fewer).
+        let rep = report_metrics(&mt, &my).ok();
         let si = stepinfo(&mt, &my, r.y_final, &StepInfoOptions::default()).ok();
         let st = r.traj.stats;
         let out_name = M::OUTPUTS[r.output];
@@ -417,8 +418,8 @@ impl VariantVisitor for Visit<'_> {
                 "events": events,
                 "samples": samples,
                 "metrics": {
-                    "report": {"steady_state": rep.steady_state, "overshoot": rep.overshoot, "period": rep.period,
-                               "peaks": rep.peak_times.iter().zip(&rep.peak_values).map(|(t, y)| json!({"t": t, "y": y})).collect::<Vec<_>>()},
+                    "report": rep.as_ref().map(|rep| json!({"steady_state": rep.steady_state, "overshoot": rep.overshoot, "period": rep.period,
+                               "peaks": rep.peak_times.iter().zip(&rep.peak_values).map(|(t, y)| json!({"t": t, "y": y})).collect::<Vec<_>>()})),
                     "stepinfo": stepinfo,
                 },
                 "stats": {"steps": st.steps, "failed": st.rejected, "rhs_evals": st.rhs_evals, "jacobian_evals": st.jacobian_evals,
@@ -469,13 +470,15 @@ impl VariantVisitor for Visit<'_> {
             }
         }
         outln!("  output {out_name}:");
-        outln!(
-            "    report metrics:   steady {:.6e}, overshoot {:.6e}, period {:.6} s ({} peaks)",
-            rep.steady_state,
-            rep.overshoot,
-            rep.period,
-            rep.peak_times.len()
-        );
+        if let Some(rep) = &rep {
+            outln!(
+                "    report metrics:   steady {:.6e}, overshoot {:.6e}, period {:.6} s ({} peaks)",
+                rep.steady_state,
+                rep.overshoot,
+                rep.period,
+                rep.peak_times.len()
+            );
+        }
         if let Some(s) = si {
             outln!(
                 "    stepinfo:         rise {:.4} s, settling {:.4} s, overshoot {:.2} %, peak {:.6e} at {:.4} s (final {:.6e})",

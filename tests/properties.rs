@@ -38,9 +38,9 @@
 use gearbox::models::TRAINS;
 use gearbox::nalgebra::{DMatrix, SVector};
 use gearbox::{
-    Dopri5Options, EquilibriumOptions, Model, Ode45Options, ParamKind, ParamSet, Plant,
+    Dopri5Options, EquilibriumOptions, Model, Ode45Options, ParamKind, ParamSet, Phase, Plant,
     RodasOptions, Solution, VariantVisitor, dopri5, eigenvalues, energy_residual, equilibrium,
-    jacobian_u, jacobian_x, ode45, rodas,
+    jacobian_u, jacobian_x, jacobian_x_in, natural_mode, ode45, rodas,
 };
 use proptest::prelude::*;
 use proptest::test_runner::TestCaseError;
@@ -224,25 +224,55 @@ impl VariantVisitor for CentralDifferences<'_> {
     /// The error of the difference is truncation `h_j²/6·|∂³f/∂x_j³|` plus rounding
     /// `eps·|terms of f|/h_j`; both are far below `1e-7` of the row scale
     /// `R_i = Σ_k |A_ik| s_k` (the size of the row's linear variation over the sampled box),
-    /// which is what `|A_ij − D_ij|·s_j` is compared with.
+    /// which is what `|A_ij − D_ij|·s_j` is compared with, except where `f` itself is far
+    /// larger than its variation (a clutch's capacity under a large input): there the
+    /// rounding bound `8·eps·|f_i|/h_j` is added.
+    ///
+    /// A switching model's natural `rhs` is not differentiable where a slip crosses zero
+    /// (a clutch sticks there); both sides are taken in the fixed mode the state suggests
+    /// ([`natural_mode`]), whose equations are smooth.
     fn visit<M: Model<N>, const N: usize>(self, m: M) -> Self::Output {
         let (_, p) = self.0.params::<M, N>()?;
         let x = SVector::from(self.0.state::<M, N>());
         let u = self.0.inputs::<M, N>();
         let s = Draw::state_scale::<M, N>();
-        let (_, a) = jacobian_x(&m, &p, &x, &u);
+        let mode = (!M::SWITCHES.is_empty()).then(|| natural_mode(&m, &p, &x.data.0[0], &u));
+        let f = |x: &SVector<f64, N>| match &mode {
+            Some(mode) => m.rhs_in(&p, &x.data.0[0], &u, mode),
+            None => m.rhs(&p, &x.data.0[0], &u),
+        };
+        let (_, a) = jacobian_x_in(&m, &p, &x, &u, mode.as_ref());
+        // A stuck element's row is the free row less its constraint force: terms that
+        // cancel, to a rounding error of eps times their scale, the row's scale sliding.
+        let sliding = mode.map(|mut mode| {
+            for i in 0..M::SWITCHES.len() {
+                if mode.phase(i) == Phase::Stuck {
+                    mode.set_phase(i, Phase::Forward);
+                }
+            }
+            jacobian_x_in(&m, &p, &x, &u, Some(&mode)).1
+        });
+        let floor = |i: usize| {
+            sliding.as_ref().map_or(0.0, |b| {
+                64.0 * f64::EPSILON * (0..N).map(|k| b[(i, k)].abs() * s[k]).sum::<f64>()
+            })
+        };
         for j in 0..N {
             let h = 1e-5 * s[j];
             let (mut xp, mut xm) = (x, x);
             xp[j] += h;
             xm[j] -= h;
-            let fp = m.rhs(&p, &xp.data.0[0], &u);
-            let fm = m.rhs(&p, &xm.data.0[0], &u);
+            let fp = f(&xp);
+            let fm = f(&xm);
+            // The difference's own rounding error, where `f` is large beside its variation
+            // (a clutch capacity of an input drawn large).
+            let rounding = |i: usize| 8.0 * f64::EPSILON * fp[i].abs().max(fm[i].abs()) / h;
             for i in 0..N {
                 let d = (fp[i] - fm[i]) / (xp[j] - xm[j]);
                 let row: f64 = (0..N).map(|k| a[(i, k)].abs() * s[k]).sum();
                 prop_assert!(
-                    (a[(i, j)] - d).abs() * s[j] <= 1e-7 * row + f64::MIN_POSITIVE,
+                    (a[(i, j)] - d).abs() * s[j]
+                        <= 1e-7 * row + floor(i) + rounding(i) * s[j] + f64::MIN_POSITIVE,
                     "{}/{}: ∂f[{}]/∂{}: dual {:e}, central difference {:e} (row scale {:e})",
                     M::TRAIN,
                     M::VARIANT,

@@ -452,7 +452,7 @@ pub fn simulate<M: Model<N>, const N: usize>(
     let u_at = |plant: &SignalPlant<M>, t: f64| plant.u(t);
     // The first mode: from the state, as if every element had just been declared.
     let (u, n) = u_at(&plant, t0);
-    let natural = natural_mode(model, p, &x0.data.0[0], &u[..n]);
+    let natural = crate::switching::natural_mode(model, p, &x0.data.0[0], &u[..n]);
     plant.mode = complementarity::decide(
         model,
         p,
@@ -552,29 +552,6 @@ pub fn simulate<M: Model<N>, const N: usize>(
     }
     traj.stats.points = traj.t.len();
     Ok(traj)
-}
-
-/// The mode a state suggests without history (see the generated `rhs`).
-fn natural_mode<M: Model<N>, const N: usize>(
-    model: &M,
-    p: &[f64],
-    x: &[f64; N],
-    u: &[f64],
-) -> SwitchMode {
-    let n = M::SWITCHES.len();
-    let mut mode = SwitchMode::new(n);
-    let mut v = vec![SwitchValues::default(); n];
-    model.switch_values(p, x, u, &mode, &mut v);
-    for i in 0..n {
-        let phase = crate::switching::natural_phase(
-            M::SWITCHES[i].kind,
-            v[i].slip,
-            v[i].kinetic,
-            v[i].upper.max(0.0),
-        );
-        mode.set_phase(i, phase);
-    }
-    mode
 }
 
 fn add_stats(into: &mut Stats, s: &Stats) {

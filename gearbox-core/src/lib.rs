@@ -134,6 +134,7 @@ pub use hybrid::{
     Event, EventKind, Method, SignalPlant, SimError, SimOptions, Trajectory, simulate,
 };
 pub use initial::{InitialError, initial_state, initial_state_from};
+pub use switching::natural_mode;
 pub use system::{FnSystem, OdeSystem, Plant};
 
 #[doc(no_inline)]
@@ -153,7 +154,7 @@ pub mod __private {
     pub use crate::params::{
         ParamError, ParamInfo, ParamKind, ParamSet, check_expression, check_param,
     };
-    pub use crate::switching::{backlash_branch, natural_phase, switch_values_of};
+    pub use crate::switching::{backlash_branch, natural_mode, natural_phase, switch_values_of};
     pub use core::{
         clone::Clone, default::Default, fmt::Debug, marker::Copy, option::Option, result::Result,
         stringify,

@@ -10,7 +10,7 @@
 //! because the mode's dynamics keep `G ẋ = 0`).
 
 use nalgebra::{DMatrix, SVector};
-use num_dual::{Dual64, DualNum, DualSVec64};
+use num_dual::{Dual64, DualSVec64};
 
 use crate::derivatives::{jacobian_u_in, jacobian_x_in};
 use crate::error::AnalysisError;
@@ -218,7 +218,7 @@ pub fn consistent_equilibrium<M: Model<N>, const N: usize>(
 ) -> Result<(crate::Equilibrium<N>, SwitchMode), AnalysisError> {
     let p = params.values();
     let mut x = opts.x0;
-    let mut mode = natural(model, &p, &x, u);
+    let mut mode = crate::switching::natural_mode(model, &p, &x.data.0[0], u);
     for _ in 0..8 {
         let guess = crate::EquilibriumOptions {
             x0: x,
@@ -251,31 +251,6 @@ pub fn consistent_equilibrium<M: Model<N>, const N: usize>(
         residual: f64::NAN,
         reason: "the mode of the switching elements kept changing between equilibria",
     })
-}
-
-/// The mode a state suggests without history.
-fn natural<M: Model<N>, const N: usize>(
-    model: &M,
-    p: &[f64],
-    x: &SVector<f64, N>,
-    u: &[f64],
-) -> SwitchMode {
-    let n = M::SWITCHES.len();
-    let mut mode = SwitchMode::new(n);
-    let mut v = vec![SwitchValues::default(); n];
-    model.switch_values(p, &x.data.0[0], u, &mode, &mut v);
-    for (i, info) in M::SWITCHES.iter().enumerate() {
-        let holding = if info.kind == crate::SwitchKind::Backlash {
-            v[i].half_gap
-        } else {
-            v[i].upper.max(0.0)
-        };
-        mode.set_phase(
-            i,
-            crate::switching::natural_phase(info.kind, v[i].slip, v[i].kinetic, holding),
-        );
-    }
-    mode
 }
 
 /// A mode in words: `clutch stuck, mesh rolling forward (a drives)`.

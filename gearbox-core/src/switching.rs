@@ -2,7 +2,7 @@
 //! reads, from the numbers the generated code computes per element,
 //! `[slip, slip rate, force, kinetic capacity, holding capacity]`.
 
-use crate::model::{Phase, SwitchKind, SwitchValues};
+use crate::model::{Model, Phase, SwitchKind, SwitchMode, SwitchValues};
 
 /// The branch of a backlash's contact law in contact `dir` (+1 forward, −1 backward) from
 /// its spring and damper parts (signed): 0 spring plus damper; 1 clipped (or, `limited`,
@@ -115,4 +115,32 @@ pub fn switch_values_of(kind: SwitchKind, v: [f64; 6]) -> SwitchValues {
         drive: 0.0,
         half_gap,
     }
+}
+
+/// The mode a state suggests without history: every element in its
+/// [`natural_phase`] from the values at `x`, branches at 0. A fixed mode to start the mode
+/// logic from, or to differentiate a switching model in (its natural `rhs` is not smooth
+/// where a slip crosses zero).
+pub fn natural_mode<M: Model<N>, const N: usize>(
+    model: &M,
+    p: &[f64],
+    x: &[f64; N],
+    u: &[f64],
+) -> SwitchMode {
+    let n = M::SWITCHES.len();
+    let mut mode = SwitchMode::new(n);
+    let mut v = vec![SwitchValues::default(); n];
+    model.switch_values(p, x, u, &mode, &mut v);
+    for (i, info) in M::SWITCHES.iter().enumerate() {
+        let holding = if info.kind == SwitchKind::Backlash {
+            v[i].half_gap
+        } else {
+            v[i].upper.max(0.0)
+        };
+        mode.set_phase(
+            i,
+            natural_phase(info.kind, v[i].slip, v[i].kinetic, holding),
+        );
+    }
+    mode
 }

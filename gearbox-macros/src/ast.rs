@@ -170,7 +170,6 @@ pub enum SwitchDeclKind {
 /// `freewheel NAME: A -> B [{ … }]`.
 pub struct Switch {
     pub kind: SwitchDeclKind,
-    pub kw: Span,
     pub name: Ident,
     pub a: Ident,
     pub b: Option<Ident>,

@@ -218,7 +218,6 @@ pub struct SwitchElem {
     pub name: String,
     pub kind: SwitchKind,
     pub w: Vec<(usize, Sym)>,
-    pub span: Span,
     /// Sliding torque as a law of the slip speed's magnitude (≥ 0); none: zero.
     pub kinetic: Option<UserLaw>,
     /// Breakaway torque; none: the kinetic one at zero slip.

@@ -328,15 +328,15 @@ impl Parse for Item {
 /// `clutch NAME: A -> B { … }`, `brake NAME: A [-> ground] { … }`, `freewheel NAME: A -> B
 /// [{ … }]`.
 fn parse_switch(input: ParseStream) -> syn::Result<Switch> {
-    let (kind, kw) = if input.peek(kw::clutch) {
-        (SwitchDeclKind::Clutch, input.parse::<kw::clutch>()?.span)
+    let kind = if input.peek(kw::clutch) {
+        input.parse::<kw::clutch>()?;
+        SwitchDeclKind::Clutch
     } else if input.peek(kw::brake) {
-        (SwitchDeclKind::Brake, input.parse::<kw::brake>()?.span)
+        input.parse::<kw::brake>()?;
+        SwitchDeclKind::Brake
     } else {
-        (
-            SwitchDeclKind::Freewheel,
-            input.parse::<kw::freewheel>()?.span,
-        )
+        input.parse::<kw::freewheel>()?;
+        SwitchDeclKind::Freewheel
     };
     let name: Ident = input.parse()?;
     input.parse::<Token![:]>()?;
@@ -355,7 +355,6 @@ fn parse_switch(input: ParseStream) -> syn::Result<Switch> {
     opt_semi(input)?;
     Ok(Switch {
         kind,
-        kw,
         name,
         a,
         b,

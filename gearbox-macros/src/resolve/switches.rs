@@ -7,7 +7,7 @@ use std::collections::HashSet;
 use syn::Expr;
 
 use super::{Names, end, fields};
-use crate::ast::{self, Item, SwitchDeclKind};
+use crate::ast::{Item, SwitchDeclKind};
 use crate::ctxt::Ctxt;
 use crate::expr;
 use crate::model::{SwitchElem, SwitchKind, Train, UserLaw};
@@ -94,7 +94,6 @@ pub(super) fn resolve(train: &mut Train, names: &Names, cx: &Ctxt) {
                 SwitchKind::Clutch
             },
             w,
-            span: s.kw,
             kinetic,
             holding,
         });

@@ -125,7 +125,7 @@ pub struct Marker {
     pub x: f64,
     /// Ordinate.
     pub y: f64,
-    /// Text shown next to the dot; keep it short.
+    /// Text shown next to the dot in a box; keep it short. Empty: the dot alone.
     pub label: String,
 }
 

@@ -189,6 +189,46 @@ pub struct Event {
     pub from: Phase,
     /// Phase after.
     pub to: Phase,
+    /// A lossy mesh's driving side before and after (`Some(true)`: gear `a` drives); `None`
+    /// for the other kinds.
+    pub a_drives: Option<(bool, bool)>,
+}
+
+impl Event {
+    /// `forward (a drives) → forward (b drives)`, `slipping → stuck`: the change in words.
+    pub fn change(&self, kind: SwitchKind) -> String {
+        let word = |p: Phase, drives: Option<bool>| {
+            let base = match (kind, p) {
+                (SwitchKind::Backlash, Phase::Free) => "in gap",
+                (SwitchKind::Backlash, _) | (SwitchKind::Lossy, _) => match p {
+                    Phase::Forward => "forward",
+                    Phase::Backward => "backward",
+                    Phase::Stuck => "stuck",
+                    Phase::Free => "free",
+                },
+                (_, Phase::Forward) => "slipping forward",
+                (_, Phase::Backward) => "slipping backward",
+                (_, Phase::Stuck) => "stuck",
+                (_, Phase::Free) => "free",
+            };
+            let base = if kind == SwitchKind::Backlash && p != Phase::Free {
+                format!("contact {base}")
+            } else {
+                base.to_string()
+            };
+            match drives {
+                Some(a) if p != Phase::Stuck => {
+                    format!("{base} ({} drives)", if a { "a" } else { "b" })
+                }
+                _ => base,
+            }
+        };
+        format!(
+            "{} → {}",
+            word(self.from, self.a_drives.map(|d| d.0)),
+            word(self.to, self.a_drives.map(|d| d.1))
+        )
+    }
 }
 
 /// One stretch of a run in one mode.
@@ -538,6 +578,8 @@ pub fn simulate<M: Model<N>, const N: usize>(
                     kind: EventKind::of(M::SWITCHES[i].kind, a, b),
                     from: a,
                     to: b,
+                    a_drives: (M::SWITCHES[i].kind == SwitchKind::Lossy)
+                        .then(|| (before.a_drives(i), after.a_drives(i))),
                 });
             }
         }

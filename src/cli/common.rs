@@ -102,7 +102,29 @@ pub fn inputs<M: Model<N>, const N: usize>(
     first: f64,
     first_flag: &str,
 ) -> Result<Vec<f64>, CliError> {
-    let sig = signals::<M, N>(a, Some(first), first_flag)?;
+    operating_point::<M, N>(a, Some(first), first_flag)
+}
+
+/// The constant inputs of an operating point: the first from `first_flag` when given, each
+/// other from `--input NAME=VALUE` (0 if not given). Without `first_flag` the first input
+/// must come from `--input`, so that no operating point is taken at 0 by omission.
+pub fn operating_point<M: Model<N>, const N: usize>(
+    a: &ModelArgs,
+    first: Option<f64>,
+    first_flag: &str,
+) -> Result<Vec<f64>, CliError> {
+    if first.is_none()
+        && let Some(name) = M::INPUTS.first()
+        && !a
+            .input
+            .iter()
+            .any(|s| s.split_once('=').is_some_and(|(n, _)| n.trim() == *name))
+    {
+        return Err(CliError::Usage(format!(
+            "give the operating point: {first_flag} VALUE or --input {name}=VALUE"
+        )));
+    }
+    let sig = signals::<M, N>(a, first, first_flag)?;
     sig.iter()
         .zip(M::INPUTS)
         .map(|(s, name)| {

@@ -14,9 +14,10 @@ use gearbox::{
 pub struct Args {
     #[command(flatten)]
     pub model: ModelArgs,
-    /// Operating torque on the first input (N·m).
+    /// Operating torque on the first input (N·m); or give it, as every other input, with
+    /// `--input NAME=VALUE`.
     #[arg(long, allow_hyphen_values = true)]
-    pub at: f64,
+    pub at: Option<f64>,
     /// Output (default `twist` where declared, else the model's first).
     #[arg(long)]
     pub output: Option<String>,
@@ -38,7 +39,7 @@ impl VariantVisitor for Visit<'_> {
     fn visit<M: Model<N>, const N: usize>(self, m: M) -> Self::Output {
         let a = self.0;
         let params = common::params::<M, N>(&a.model)?;
-        let u = common::inputs::<M, N>(&a.model, a.at, "--at")?;
+        let u = common::operating_point::<M, N>(&a.model, a.at, "--at")?;
         let out = common::output(&m, a.output.as_deref())?;
         let failed = |e: gearbox::AnalysisError| {
             CliError::Failed(format!("{} / {}: {e}", M::TRAIN, M::VARIANT))
@@ -113,11 +114,15 @@ impl VariantVisitor for Visit<'_> {
             }));
         }
         outln!(
-            "{} / {}: linearised at {} = {} ({} iterations, residual {:.1e})",
+            "{} / {}: linearised at {} ({} iterations, residual {:.1e})",
             M::TRAIN,
             M::VARIANT,
-            M::INPUTS[0],
-            a.at,
+            M::INPUTS
+                .iter()
+                .zip(&u)
+                .map(|(n, v)| format!("{n} = {v}"))
+                .collect::<Vec<_>>()
+                .join(", "),
             eq.iterations,
             eq.residual
         );

@@ -56,9 +56,11 @@ pub struct Args {
     /// End time (s).
     #[arg(long, default_value_t = 5.0, allow_hyphen_values = true)]
     pub t_end: f64,
-    /// Output (default `twist` where declared, else the model's first).
+    /// Output (repeatable; default `twist` where declared, else the model's first). The
+    /// first is the one whose metrics are reported (`output` in the JSON); the CSV has a
+    /// column and the SVG a curve for each.
     #[arg(long)]
-    pub output: Option<String>,
+    pub output: Vec<String>,
     /// Also report the state and every output interpolated at these times, `t1,t2,…`.
     #[arg(long)]
     pub times: Option<String>,
@@ -73,7 +75,17 @@ pub struct Args {
     pub json: bool,
 }
 
-/// The CSV text: `t [s]`, every state, the output, with units in the header.
+/// An output's name with its unit: `engine_speed [rad/s]` (`brackets`) or `(rad/s)`.
+fn with_unit<M: Model<N>, const N: usize>(i: usize, brackets: bool) -> String {
+    let name = M::OUTPUTS[i];
+    match M::OUTPUT_UNITS.get(i).copied().unwrap_or("") {
+        "" => name.to_string(),
+        u if brackets => format!("{name} [{u}]"),
+        u => format!("{name} ({u})"),
+    }
+}
+
+/// The CSV text: `t [s]`, every state, the outputs, with units in the header.
 pub fn csv_text<M: Model<N>, const N: usize>(r: &Run<N>) -> Result<String, CliError> {
     let mut w = csv::Writer::from_writer(Vec::new());
     let mut header = vec!["t [s]".to_string()];
@@ -83,18 +95,13 @@ pub fn csv_text<M: Model<N>, const N: usize>(r: &Run<N>) -> Result<String, CliEr
             .zip(M::STATE_UNITS)
             .map(|(n, u)| format!("{n} [{u}]")),
     );
-    let unit = M::OUTPUT_UNITS.get(r.output).copied().unwrap_or("");
-    header.push(if unit.is_empty() {
-        M::OUTPUTS[r.output].to_string()
-    } else {
-        format!("{} [{unit}]", M::OUTPUTS[r.output])
-    });
+    header.extend(r.outputs.iter().map(|&i| with_unit::<M, N>(i, true)));
     let bad = |e: csv::Error| CliError::Failed(format!("CSV: {e}"));
     w.write_record(&header).map_err(bad)?;
-    for ((t, x), y) in r.traj.t.iter().zip(&r.traj.x).zip(&r.y) {
+    for (k, (t, x)) in r.traj.t.iter().zip(&r.traj.x).enumerate() {
         let mut row = vec![format!("{t:e}")];
         row.extend(x.iter().map(|v| format!("{v:e}")));
-        row.push(format!("{y:e}"));
+        row.extend(r.ys.iter().map(|y| format!("{:e}", y[k])));
         w.write_record(&row).map_err(bad)?;
     }
     w.into_inner()
@@ -112,11 +119,33 @@ fn inputs_text<M: Model<N>, const N: usize>(signals: &[Signal]) -> String {
         .join(", ")
 }
 
-/// The SVG plot of the output against time, with the events marked on the curve.
+/// The most events an SVG labels one by one.
+const MAX_LABELLED_EVENTS: usize = 8;
+
+/// The SVG plot of the outputs against time, with the events marked on the first curve.
 pub fn svg_text<M: Model<N>, const N: usize>(r: &Run<N>, a: &Args) -> Result<String, CliError> {
     use gearbox::plot::{LINE_CHART_SIZE, LineChart, Marker, Series, line_chart};
-    let name = M::OUTPUTS[r.output];
-    let unit = M::OUTPUT_UNITS.get(r.output).copied().unwrap_or("");
+    let solver = format!("{:?}", a.solver).to_lowercase();
+    // Beyond a few events (a rattle) labels would cover the curve: dots only, and what they
+    // are in the axis label.
+    let events = &r.traj.events;
+    let labelled = events.len() <= MAX_LABELLED_EVENTS;
+    let mut kinds: Vec<String> = Vec::new();
+    for e in events {
+        let k = format!("{} {}", e.name, e.kind.name());
+        if !kinds.contains(&k) {
+            kinds.push(k);
+        }
+    }
+    let x_label = if labelled || events.is_empty() {
+        "Time (s)".to_string()
+    } else {
+        format!(
+            "Time (s); dots: {} events ({})",
+            events.len(),
+            kinds.join(", ")
+        )
+    };
     let markers = r
         .traj
         .events
@@ -130,7 +159,11 @@ pub fn svg_text<M: Model<N>, const N: usize>(r: &Run<N>, a: &Args) -> Result<Str
             Marker {
                 x: e.t,
                 y: r.y.get(k).copied().unwrap_or(0.0),
-                label: format!("{} {}", e.name, e.kind.name()),
+                label: if labelled {
+                    format!("{} {}", e.name, e.kind.name())
+                } else {
+                    String::new()
+                },
             }
         })
         .collect();
@@ -141,17 +174,25 @@ pub fn svg_text<M: Model<N>, const N: usize>(r: &Run<N>, a: &Args) -> Result<Str
             M::VARIANT,
             inputs_text::<M, N>(&r.signals)
         ),
-        x_label: "Time (s)".into(),
-        y_label: if unit.is_empty() {
-            name.to_string()
-        } else {
-            format!("{name} ({unit})")
-        },
-        series: vec![Series::new(
-            format!("{name}, {:?}", a.solver).to_lowercase(),
-            r.traj.t.clone(),
-            r.y.clone(),
-        )],
+        x_label,
+        y_label: r
+            .outputs
+            .iter()
+            .map(|&i| with_unit::<M, N>(i, false))
+            .collect::<Vec<_>>()
+            .join(", "),
+        series: r
+            .outputs
+            .iter()
+            .zip(&r.ys)
+            .map(|(&i, y)| {
+                Series::new(
+                    format!("{}, {solver}", M::OUTPUTS[i]),
+                    r.traj.t.clone(),
+                    y.clone(),
+                )
+            })
+            .collect(),
         log_x: false,
         log_y: false,
         markers,
@@ -171,8 +212,12 @@ pub struct Sample<const N: usize> {
 pub struct Run<const N: usize> {
     pub traj: Trajectory<N>,
     pub signals: Vec<Signal>,
+    /// The output whose metrics are reported (the first of `outputs`).
     pub output: usize,
     pub y: Vec<f64>,
+    /// Every output asked for, with its values at the trajectory's times.
+    pub outputs: Vec<usize>,
+    pub ys: Vec<Vec<f64>>,
     pub samples: Vec<Sample<N>>,
     pub y_final: f64,
 }
@@ -221,7 +266,15 @@ fn initial_values(list: &[String]) -> Result<Vec<(String, f64)>, CliError> {
 pub fn simulate<M: Model<N>, const N: usize>(m: M, a: &Args) -> Result<Run<N>, CliError> {
     let params = common::params::<M, N>(&a.model)?;
     let signals = common::signals::<M, N>(&a.model, a.torque, "--torque")?;
-    let output = common::output(&m, a.output.as_deref())?;
+    let chosen: Vec<usize> = if a.output.is_empty() {
+        vec![common::output(&m, None)?]
+    } else {
+        a.output
+            .iter()
+            .map(|n| common::output(&m, Some(n)))
+            .collect::<Result<_, _>>()?
+    };
+    let output = chosen[0];
     if !(a.t_end.is_finite() && a.t_end > 0.0) {
         return Err(CliError::Usage(format!(
             "--t-end {} must be a positive finite time",
@@ -299,12 +352,18 @@ pub fn simulate<M: Model<N>, const N: usize>(m: M, a: &Args) -> Result<Run<N>, C
     };
     let traj = run_sim(&m, &p, &signals, 0.0, a.t_end, x0, &opts)
         .map_err(|e| CliError::Failed(format!("{} / {}: {e}", M::TRAIN, M::VARIANT)))?;
-    let y: Vec<f64> = (0..traj.t.len())
-        .map(|i| {
-            let u: Vec<f64> = signals.iter().map(|s| s.value(traj.t[i])).collect();
-            m.output_in(output, &p, &traj.x[i].data.0[0], &u, &traj.mode_at(i))
+    let ys: Vec<Vec<f64>> = chosen
+        .iter()
+        .map(|&k| {
+            (0..traj.t.len())
+                .map(|i| {
+                    let u: Vec<f64> = signals.iter().map(|s| s.value(traj.t[i])).collect();
+                    m.output_in(k, &p, &traj.x[i].data.0[0], &u, &traj.mode_at(i))
+                })
+                .collect()
         })
         .collect();
+    let y = ys[0].clone();
     let samples = match &times {
         Some(ts) => ts
             .iter()
@@ -340,6 +399,8 @@ pub fn simulate<M: Model<N>, const N: usize>(m: M, a: &Args) -> Result<Run<N>, C
         signals,
         output,
         y,
+        outputs: chosen,
+        ys,
         samples,
         y_final,
     })
@@ -394,7 +455,8 @@ impl VariantVisitor for Visit<'_> {
                 .events
                 .iter()
                 .map(|e| json!({"t": e.t, "element": e.name, "kind": e.kind.name(),
-                                "from": format!("{:?}", e.from).to_lowercase(), "to": format!("{:?}", e.to).to_lowercase()}))
+                                "from": format!("{:?}", e.from).to_lowercase(), "to": format!("{:?}", e.to).to_lowercase(),
+                                "change": e.change(M::SWITCHES[e.element].kind)}))
                 .collect();
             let samples: Vec<_> = r
                 .samples
@@ -454,12 +516,11 @@ impl VariantVisitor for Visit<'_> {
             outln!("  events ({}):", r.traj.events.len());
             for e in r.traj.events.iter().take(20) {
                 outln!(
-                    "    t = {:<14.9} {:<12} {:<14} {:?} → {:?}",
+                    "    t = {:<14.9} {:<12} {:<14} {}",
                     e.t,
                     e.name,
                     e.kind.name(),
-                    e.from,
-                    e.to
+                    e.change(M::SWITCHES[e.element].kind)
                 );
             }
             if r.traj.events.len() > 20 {

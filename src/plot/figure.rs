@@ -274,6 +274,9 @@ fn draw_notes(
             .map_err(backend)?;
         root.draw(&Circle::new(c, DOT, INK.stroke_width(THIN)))
             .map_err(backend)?;
+        if note.text.is_empty() {
+            continue;
+        }
         draw_box(
             root,
             rect,

@@ -423,6 +423,16 @@ fn place(panel: &Panel, x: &Axis, pp: &mut PanelPlan) -> f64 {
     // Annotations, in order, each avoiding the legend, the earlier boxes and the dots.
     let mut boxes: Vec<Rect> = vec![];
     for (note, &(px, py)) in panel.notes.iter().zip(&dots) {
+        if note.text.is_empty() {
+            // A bare dot: no box to place.
+            boxes.push(Rect {
+                l: px,
+                t: py,
+                r: px,
+                b: py,
+            });
+            continue;
+        }
         let bw = (text::width(&note.text, NOTE_PX, false) + 2.0 * NOTE_PAD).ceil();
         let bh = (NOTE_PX * 1.25 + 2.0 * NOTE_PAD * 0.6).ceil();
         let d = NOTE_OFFSET;

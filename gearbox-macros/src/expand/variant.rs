@@ -46,6 +46,8 @@ fn structure(train: &Train, v: &Variant) -> TokenStream {
                     quote!(let #n: D = <D as ::core::convert::From<f64>>::from(p[#j]);)
                 });
                 quote!({
+                    #[allow(unused_imports)]
+                    use #krate::__private::DualNum as _;
                     type D = #krate::__private::Dual64;
                     #(#pbind)*
                     let #var: D = <D as ::core::convert::From<f64>>::from(0.0).derivative();

@@ -12,6 +12,7 @@ mod differential;
 mod energy;
 mod figures;
 mod jacobians;
+mod nonlinear_springs;
 mod planetary;
 mod plots;
 mod properties;

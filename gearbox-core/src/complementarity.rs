@@ -232,8 +232,11 @@ fn consistent(kind: SwitchKind, choice: Candidate, v: &SwitchValues, zero: f64, 
             let slack = tol * band.abs().max(1.0);
             v.force >= v.lower - slack && v.force <= v.upper + slack
         }
-        Phase::Forward => v.slip_rate > 0.0,
-        Phase::Backward => v.slip_rate < 0.0,
+        // Sliding with a clear slip is consistent whatever its rate (an element that
+        // engages while slipping, say, or whose guard fired at a breakpoint); from zero
+        // slip it must accelerate away in that direction.
+        Phase::Forward => v.slip > zero || (v.slip >= -zero && v.slip_rate > 0.0),
+        Phase::Backward => v.slip < -zero || (v.slip <= zero && v.slip_rate < 0.0),
         Phase::Free => true,
     }
 }

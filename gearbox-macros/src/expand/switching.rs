@@ -28,8 +28,10 @@ use crate::model::{SwitchKind, Train, UserLaw};
 use crate::sym::Sym;
 
 /// A capacity law evaluated at the slip `slip` (a closure is applied to `|slip|`), never
-/// negative.
-fn capacity(law: Option<&UserLaw>, slip: &TokenStream, at_zero: bool) -> TokenStream {
+/// negative if `clip`. A clutch's static capacity is left as it is: it only feeds the mode
+/// logic, whose guard sees it fall through zero when the clutch disengages (a value clipped
+/// at zero would never change sign).
+fn capacity(law: Option<&UserLaw>, slip: &TokenStream, at_zero: bool, clip: bool) -> TokenStream {
     let Some(law) = law else {
         return quote!(<D as ::core::convert::From<f64>>::from(0.0));
     };
@@ -45,6 +47,9 @@ fn capacity(law: Option<&UserLaw>, slip: &TokenStream, at_zero: bool) -> TokenSt
         }
         None => body,
     };
+    if !clip {
+        return quote!({ let __c: D = #value; __c });
+    }
     quote!({
         let __c: D = #value;
         if __c.re() < 0.0 { <D as ::core::convert::From<f64>>::from(0.0) } else { __c }
@@ -108,10 +113,11 @@ pub fn switching(
         )
         .code();
         let (sid, kid, hid, fid) = ids(c);
-        let kin = capacity(sw.kinetic.as_ref(), &quote!(#sid), false);
+        let kin = capacity(sw.kinetic.as_ref(), &quote!(#sid), false, true);
+        let clip = sw.kind == SwitchKind::Freewheel;
         let hold = match &sw.holding {
-            Some(h) => capacity(Some(h), &quote!(#sid), false),
-            None => capacity(sw.kinetic.as_ref(), &quote!(#sid), true),
+            Some(h) => capacity(Some(h), &quote!(#sid), false, clip),
+            None => capacity(sw.kinetic.as_ref(), &quote!(#sid), true, clip),
         };
         let forward = match sw.kind {
             SwitchKind::Clutch => quote!(#kid),

@@ -241,9 +241,16 @@ impl<const N: usize> Trajectory<N> {
     }
 
     /// `∫ x_i dt` from the start to every output time (an angle from its speed, where the
-    /// train keeps no absolute angle), by 5-point Gauss–Legendre on every step's
-    /// interpolant: exact for the solvers' polynomials of degree ≤ 9.
+    /// train keeps no absolute angle): [`integral_at`](Self::integral_at) the output times.
     pub fn integral(&self, i: usize) -> Vec<f64> {
+        self.integral_at(i, &self.t)
+    }
+
+    /// `∫ x_i dt` from the start to each of `times`, which must be non-decreasing, by
+    /// 5-point Gauss–Legendre on every step's interpolant: exact for the solvers'
+    /// polynomials of degree ≤ 9. A time before the start gives 0, one after the end the
+    /// integral over the whole run. One pass over the steps: O(steps + times).
+    pub fn integral_at(&self, i: usize, times: &[f64]) -> Vec<f64> {
         const GX: [f64; 5] = [
             -0.906_179_845_938_664,
             -0.538_469_310_105_683,
@@ -266,31 +273,21 @@ impl<const N: usize> Trajectory<N> {
                 .sum::<f64>()
                 * r
         };
-        // Cumulative integral at every step end, per segment.
-        let mut out = Vec::with_capacity(self.t.len());
+        let mut steps = self.segments.iter().flat_map(|seg| seg.dense.steps());
+        let mut current = steps.next();
+        // The integral up to the start of `current`.
         let mut base = 0.0;
-        let mut seg_start: Vec<f64> = Vec::new();
-        for seg in &self.segments {
-            seg_start.push(base);
-            for s in seg.dense.steps() {
+        let mut out = Vec::with_capacity(times.len());
+        for &t in times {
+            while let Some(s) = current.filter(|s| s.t1() <= t) {
                 base += quad(s, s.t0(), s.t1());
+                current = steps.next();
             }
-        }
-        for (k, &t) in self.t.iter().enumerate() {
-            let si = self.segment[k];
-            let seg = &self.segments[si];
-            let mut acc = seg_start[si];
-            for s in seg.dense.steps() {
-                if s.t1() <= t {
-                    acc += quad(s, s.t0(), s.t1());
-                } else {
-                    if s.t0() < t {
-                        acc += quad(s, s.t0(), t);
-                    }
-                    break;
-                }
-            }
-            out.push(acc);
+            let partial = match current {
+                Some(s) if s.t0() < t => quad(s, s.t0(), t),
+                _ => 0.0,
+            };
+            out.push(base + partial);
         }
         out
     }

@@ -45,6 +45,7 @@
 //! ```
 
 pub mod bench;
+pub mod conformance;
 pub mod figures;
 pub mod output;
 pub mod plot;

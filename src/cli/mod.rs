@@ -16,6 +16,7 @@ macro_rules! outln {
 mod bench;
 mod bode;
 mod common;
+mod conformance;
 mod equations;
 mod linearize;
 mod models;
@@ -54,6 +55,8 @@ pub enum Command {
     Report(report::Args),
     /// Measure the solvers and the report computation on this machine.
     Bench(bench::Args),
+    /// Reproduce the Modelica Standard Library's Rotational examples within the MAP-LIB tube.
+    Conformance(conformance::Args),
 }
 
 /// A failure of a command.
@@ -101,6 +104,7 @@ pub fn run(cli: Cli) -> Result<(), CliError> {
         Command::Sweep(a) => sweep::run(a),
         Command::Report(a) => report::run(a),
         Command::Bench(a) => bench::run(a),
+        Command::Conformance(a) => conformance::run(a),
     }
 }
 

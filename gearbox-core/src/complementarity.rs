@@ -126,13 +126,15 @@ fn values<M: Model<N>, const N: usize>(
 /// A candidate: a phase and, for a lossy mesh, whether gear `a` drives.
 type Candidate = (Phase, bool);
 
-/// The candidate phases of one element, most preferred first.
+/// The candidate phases of one element, most preferred first (`holder`: another element
+/// was stuck).
 fn candidates(
     kind: SwitchKind,
     v: &SwitchValues,
     previous: Candidate,
     exit: Option<usize>,
     zero: f64,
+    holder: bool,
 ) -> Vec<Candidate> {
     use Phase::*;
     let keep = previous.1;
@@ -172,8 +174,13 @@ fn candidates(
             (Backward, false),
         ],
     };
+    // A held element (see `held`) whose slip crossed zero only drifted by rounding: it may
+    // stay as it is.
+    let drifted =
+        exit == Some(0) && matches!(previous.0, Forward | Backward) && holder && held(v, zero);
     if let Some(slot) = exit
         && kind != SwitchKind::Backlash
+        && !drifted
     {
         // The phase whose guard fired is left; a stuck element breaks away in the direction
         // of the limit it reached.
@@ -203,7 +210,17 @@ fn candidates(
 }
 
 /// Whether an element is consistent in its phase (for elements that were undecided).
-fn consistent(kind: SwitchKind, choice: Candidate, v: &SwitchValues, zero: f64, tol: f64) -> bool {
+///
+/// `holder`: another element of the mode is stuck, so this one may be [`held`].
+fn consistent(
+    kind: SwitchKind,
+    choice: Candidate,
+    v: &SwitchValues,
+    zero: f64,
+    tol: f64,
+    holder: bool,
+) -> bool {
+    let held = holder && held(v, zero);
     let (phase, a_drives) = choice;
     let dir = match phase {
         Phase::Forward => 1.0,
@@ -219,7 +236,7 @@ fn consistent(kind: SwitchKind, choice: Candidate, v: &SwitchValues, zero: f64, 
         } else {
             v.drive * dir <= slack
         };
-        let moving_ok = v.slip.abs() > zero || v.slip_rate * dir > 0.0;
+        let moving_ok = v.slip.abs() > zero || v.slip_rate * dir > 0.0 || held;
         return drive_ok && moving_ok;
     }
     match phase {
@@ -234,11 +251,22 @@ fn consistent(kind: SwitchKind, choice: Candidate, v: &SwitchValues, zero: f64, 
         }
         // Sliding with a clear slip is consistent whatever its rate (an element that
         // engages while slipping, say, or whose guard fired at a breakpoint); from zero
-        // slip it must accelerate away in that direction.
-        Phase::Forward => v.slip > zero || (v.slip >= -zero && v.slip_rate > 0.0),
-        Phase::Backward => v.slip < -zero || (v.slip <= zero && v.slip_rate < 0.0),
+        // slip it must accelerate away in that direction, or be held there.
+        Phase::Forward => v.slip > zero || (v.slip >= -zero && (v.slip_rate > 0.0 || held)),
+        Phase::Backward => v.slip < -zero || (v.slip <= zero && (v.slip_rate < 0.0 || held)),
         Phase::Free => true,
     }
+}
+
+/// An element in a sliding phase at zero slip whose slip rate is of rounding size, while
+/// another element is stuck, is held at zero by stuck elements on the same motion (a brake on a shaft that a
+/// self-locked gear holds, two brakes on one body). Their rows are dependent, so the split
+/// of the holding torque between them is not unique, and the constrained solve gives all
+/// of it to one of them; this element then transmits its kinetic torque, the limit of its
+/// band, and the others hold the rest: a consistent split whenever their bands allow it
+/// (Modelica's friction elements take the same one, MSL LossyGearDemo2).
+fn held(v: &SwitchValues, zero: f64) -> bool {
+    v.slip.abs() <= zero && v.slip_rate.abs() <= zero
 }
 
 /// The mode at `(x, u)` (time `t`, for messages), given the mode before and the element
@@ -265,7 +293,8 @@ pub fn decide<M: Model<N>, const N: usize>(
             let e = exit.filter(|e| e.element == i).map(|e| e.slot);
             let prev = (previous.phase(i), previous.a_drives(i));
             // A backlash's branch follows from its state (below), not from a choice.
-            candidates(M::SWITCHES[i].kind, &v0[i], prev, e, zero)
+            let holder = (0..n).any(|j| j != i && previous.phase(j) == Phase::Stuck);
+            candidates(M::SWITCHES[i].kind, &v0[i], prev, e, zero, holder)
         })
         .collect();
     let undecided: Vec<usize> = (0..n).filter(|&i| cands[i].len() > 1).collect();
@@ -284,7 +313,15 @@ pub fn decide<M: Model<N>, const N: usize>(
             .chain(exit.iter().map(|e| &e.element))
             .all(|&i| {
                 let choice = (mode.phase(i), mode.a_drives(i));
-                consistent(M::SWITCHES[i].kind, choice, &v[i], zero, opts.force_tol)
+                let holder = (0..n).any(|j| j != i && mode.phase(j) == Phase::Stuck);
+                consistent(
+                    M::SWITCHES[i].kind,
+                    choice,
+                    &v[i],
+                    zero,
+                    opts.force_tol,
+                    holder,
+                )
             })
     };
     if undecided.is_empty() {
@@ -329,7 +366,15 @@ pub fn decide<M: Model<N>, const N: usize>(
                 .copied()
                 .filter(|&i| {
                     let choice = (mode.phase(i), mode.a_drives(i));
-                    !consistent(M::SWITCHES[i].kind, choice, &v[i], zero, opts.force_tol)
+                    let holder = (0..n).any(|j| j != i && mode.phase(j) == Phase::Stuck);
+                    !consistent(
+                        M::SWITCHES[i].kind,
+                        choice,
+                        &v[i],
+                        zero,
+                        opts.force_tol,
+                        holder,
+                    )
                 })
                 .max_by(|&a, &b| violation(&v[a]).total_cmp(&violation(&v[b])));
             let Some(i) = worst else { break };

@@ -484,7 +484,13 @@ pub fn simulate<M: Model<N>, const N: usize>(
             fired: None,
             values: vec![SwitchValues::default(); nsw],
         };
-        let sol = run(&plant, t, t_end, x, &opts.method, &mut guards)?;
+        // A restart continues with the step the previous segment last took (see `run`).
+        let last_h = traj
+            .segments
+            .last()
+            .and_then(|s| s.dense.steps().last())
+            .map(|s| s.h().abs());
+        let sol = run(&plant, t, t_end, x, &opts.method, last_h, &mut guards)?;
         let fired = guards.fired;
         let seg = traj.segments.len();
         let mut stats = sol.stats;
@@ -583,12 +589,21 @@ fn add_stats(into: &mut Stats, s: &Stats) {
 }
 
 /// One segment with the chosen solver, dense output on.
+///
+/// A segment after the first starts Dopri5 and Rodas with `restart_h`, the step the
+/// previous one last took, when given: the state is continuous across a switch, and
+/// Hairer's initial-step rule, `0.01·‖x/sc‖/‖f/sc‖`, is meant for a fresh problem. At a
+/// state of rounding size (two bodies stuck together at rest, x ≈ 1e-16 against
+/// atol = 1e-13) it gives a first step near 1e-17, which the solvers reject as too small
+/// for t (their `0.1·|h| ≤ eps·|t|` check, Hairer's too). Too large a step after a switch
+/// is rejected and cut by the error control. ode45 restarts as MATLAB's event loop does.
 fn run<S: OdeSystem<N>, O: StepObserver<N>, const N: usize>(
     sys: &S,
     t0: f64,
     tf: f64,
     x0: SVector<f64, N>,
     method: &Method,
+    restart_h: Option<f64>,
     obs: &mut O,
 ) -> Result<Solution<N>, SolveError> {
     match method {
@@ -602,6 +617,7 @@ fn run<S: OdeSystem<N>, O: StepObserver<N>, const N: usize>(
         Method::Dopri5(o) => {
             let o = Dopri5Options {
                 dense_output: true,
+                h0: restart_h.or(o.h0),
                 ..o.clone()
             };
             crate::dopri5_observed(sys, t0, tf, x0, &o, obs)
@@ -609,6 +625,7 @@ fn run<S: OdeSystem<N>, O: StepObserver<N>, const N: usize>(
         Method::Rodas(o) => {
             let o = RodasOptions {
                 dense_output: true,
+                h0: restart_h.or(o.h0),
                 ..o.clone()
             };
             crate::rodas_observed(sys, t0, tf, x0, &o, obs)

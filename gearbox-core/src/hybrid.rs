@@ -516,7 +516,17 @@ pub fn simulate<M: Model<N>, const N: usize>(
         }
         // A guard fired (an event) or a breakpoint was reached: decide the mode again.
         let exit = fired.filter(|(ts, _)| *ts == end).map(|(_, e)| e);
-        let (u, n) = u_at(&plant, t);
+        // The inputs just after the switch (t + δ, δ = 1000 event tolerances, short of the
+        // next breakpoint) decide it: at an instant where a slip rate or a torque balance
+        // is exactly zero (a gear reaching its limit while a brake on its shaft is at its
+        // own) the way the inputs are going tells whether the train moves off or stays.
+        let next = breaks[next_break..]
+            .iter()
+            .copied()
+            .find(|&b| b > t)
+            .unwrap_or(tf);
+        let ahead = (t + 1e3 * opts.event_tol * t.abs().max(1.0)).min(0.5 * (t + next));
+        let (u, n) = u_at(&plant, ahead);
         let before = plant.mode;
         let after = complementarity::decide(
             model,

@@ -6,6 +6,7 @@ mod analytic;
 mod bode_sweep;
 mod chain;
 mod cli;
+mod conformance;
 mod convergence;
 mod differential;
 mod energy;

@@ -8,6 +8,10 @@
 //! so its deflection `θ − 0` is Modelica's `phi_rel = flange_b − flange_a` with flange_a on
 //! the fixed frame.
 
+// The MSL writes b = π/4 as the literal 0.7853981633974483, and a parameter's default is
+// a number.
+#![allow(clippy::approx_constant)]
+
 use super::{Column, ConformanceError, Example, end_time, named, tabulate};
 use crate::tube::Table;
 use crate::{ParamSet, Signal, initial_state, simulate};
@@ -65,7 +69,7 @@ pub const BACKLASH: Example = Example {
     interval: 5e-4,
     compared: None,
     note: "the ElastoBacklash2 branch (not in the reference) is left out",
-    run: run,
+    run,
 };
 
 fn run(times: &[f64]) -> Result<Table, ConformanceError> {

@@ -130,6 +130,8 @@ pub const COUPLED_CLUTCHES: Example = Example {
 fn run_coupled_clutches(times: &[f64]) -> Result<Table, ConformanceError> {
     use coupled_clutches::Default as Train;
     let p = coupled_clutches::Params::default().values();
+    // sin2's phase is the MSL's literal 1.570796326794897 (π/2 to 16 digits).
+    #[allow(clippy::approx_constant)]
     let signals = [
         // sin1: amplitude 10, f = 5 Hz.
         Signal::Sine {

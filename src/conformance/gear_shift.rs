@@ -137,7 +137,7 @@ pub const SIMPLE_GEAR_SHIFT: Example = Example {
     interval: 5e-3,
     compared: None,
     note: "the massless ring is a body of negligible inertia (1e-6 kg·m²)",
-    run: run,
+    run,
 };
 
 fn run(times: &[f64]) -> Result<Table, ConformanceError> {

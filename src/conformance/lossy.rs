@@ -251,6 +251,22 @@ crate::gear_train! {
     }
 }
 
+/// Demo3's columns: its gear is the mesh and the two brakes together.
+const DEMO3_COLUMNS: &[(&str, Column)] = &[
+    (
+        "Inertia2.phi",
+        Column::Angle(&[(1.0, "speed(inertia2)")], 0.0),
+    ),
+    ("Inertia2.w", Column::Linear(&[(1.0, "speed(inertia2)")])),
+    (
+        "gear.mode",
+        Column::GroupMode {
+            elements: &["gear", "bearing_a", "bearing_b"],
+            sign: 1.0,
+        },
+    ),
+];
+
 /// LossyGearDemo3, 0–1 s.
 pub const LOSSY_GEAR_DEMO3: Example = Example {
     name: "LossyGearDemo3",
@@ -281,5 +297,5 @@ fn run_demo3(times: &[f64]) -> Result<Table, ConformanceError> {
     let tf = end_time(LOSSY_GEAR_DEMO3.stop, times);
     let opts = super::dopri5(1e-10, 1e-12);
     let traj = simulate(&Train, &p, &signals, 0.0, tf, x0, &opts)?;
-    tabulate(&Train, &p, &traj, times, DEMO_COLUMNS)
+    tabulate(&Train, &p, &traj, times, DEMO3_COLUMNS)
 }

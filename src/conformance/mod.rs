@@ -11,7 +11,11 @@
 //! at each of our events ([`tabulate`]). [`run_all`] compares every example against
 //! `<dir>/<Example>.csv`; the reference files are read, never copied into the project.
 //!
-//! The examples the engine cannot express, and why, are listed in [`NOT_REPRODUCED`].
+//! Where a Modelica component has no gear-train element of its own the example says how it
+//! is expressed ([`Example::note`]): a massless flange or ring is a body of negligible
+//! inertia, LossyGearDemo3's bearing friction two brakes beside the lossy mesh. The
+//! Rotational examples without a stored reference, and why they are not reproduced, are in
+//! [`NOT_REPRODUCED`].
 
 pub mod backlash;
 pub mod clutches;
@@ -94,8 +98,24 @@ pub const EXAMPLES: &[Example] = &[
     gear_shift::SIMPLE_GEAR_SHIFT,
 ];
 
-/// MSL examples with a reference that are not reproduced, with the reason.
-pub const NOT_REPRODUCED: &[(&str, &str)] = &[];
+/// The other Rotational examples `shared/msl/README.md` names, not reproduced, with the
+/// reason (none of them has a reference in the directory).
+pub const NOT_REPRODUCED: &[(&str, &str)] = &[
+    (
+        "HeatLosses",
+        "its reference (>= 4 MiB) is not stored, so there is nothing to compare with (its \
+         LossyGear's two-row loss table is interpolated in speed; the lossy mesh's \
+         efficiencies are constant)",
+    ),
+    (
+        "RollingWheel",
+        "not a gear train: an ideal rolling wheel drives a translational mass",
+    ),
+    (
+        "EddyCurrentBrake",
+        "a speed- and temperature-dependent brake torque with a heat capacitor feeding back",
+    ),
+];
 
 /// The verdict on one example.
 #[derive(Debug)]
@@ -173,11 +193,18 @@ pub fn run_all(dir: &Path) -> Vec<ExampleReport> {
     EXAMPLES.iter().map(|e| run_example(e, dir)).collect()
 }
 
-/// Dormand–Prince with these tolerances (no example is stiff: the fastest mode, the
-/// ElasticBearing housing on its bearing, is 141 rad/s).
+/// Dormand–Prince with these tolerances and steps of at most 10 ms. No example is stiff
+/// (the fastest mode, the ElasticBearing housing on its bearing, is 141 rad/s); the step
+/// cap is for the guards: they are sampled at a few points of each step, and where every
+/// element is stuck the state is constant and the steps would grow to the whole span,
+/// stepping over a torque that leaves its band and comes back (LossyGearDemo2 at
+/// rtol 1e-8 misses the gear's breakaway at 0.2304 s so).
 fn dopri5(rtol: f64, atol: f64) -> SimOptions {
     SimOptions {
-        method: Method::Dopri5(Dopri5Options::with_tolerances(rtol, atol)),
+        method: Method::Dopri5(Dopri5Options {
+            max_step: Some(1e-2),
+            ..Dopri5Options::with_tolerances(rtol, atol)
+        }),
         ..SimOptions::default()
     }
 }

@@ -28,6 +28,15 @@ pub enum Column {
         /// `+1` or `−1`, see above.
         sign: f64,
     },
+    /// The mode of several elements on one motion that together are one Modelica
+    /// component (LossyGearDemo3's gear: a lossy mesh and two brakes): stuck (0) while any
+    /// of them is stuck, else the first's [`Column::Mode`].
+    GroupMode {
+        /// The elements' names in the train, the first giving the direction.
+        elements: &'static [&'static str],
+        /// As for [`Column::Mode`].
+        sign: f64,
+    },
     /// Modelica's `startForward` (`forward`) or `startBackward`: 1 on the row just after
     /// a breakaway of the element in that direction of `w_rel`, 0 everywhere else.
     Start {
@@ -190,6 +199,23 @@ pub fn tabulate<M: Model<N>, const N: usize>(
                 samples
                     .iter()
                     .map(|(_, m)| mode_number(m.phase(i), sign))
+                    .collect()
+            }
+            Column::GroupMode { elements, sign } => {
+                let idx = elements
+                    .iter()
+                    .map(|e| element(name, e))
+                    .collect::<Result<Vec<_>, _>>()?;
+                samples
+                    .iter()
+                    .map(|(_, m)| {
+                        if idx.iter().any(|&i| m.phase(i) == Phase::Stuck) {
+                            0.0
+                        } else {
+                            idx.first()
+                                .map_or(f64::NAN, |&i| mode_number(m.phase(i), sign))
+                        }
+                    })
                     .collect()
             }
             Column::Start {

@@ -59,9 +59,9 @@ pub enum ConformanceError {
 pub struct Example {
     /// The example's name, the stem of its reference file (`CoupledClutches`).
     pub name: &'static str,
-    /// StopTime of the experiment [s].
+    /// StopTime of the experiment \[s\].
     pub stop: f64,
-    /// The reference's output interval (the model's Interval × 0.5) [s].
+    /// The reference's output interval (the model's Interval × 0.5) \[s\].
     pub interval: f64,
     /// The signals compared (`None`: every column of the reference).
     pub compared: Option<&'static [&'static str]>,

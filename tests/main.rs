@@ -7,6 +7,7 @@ mod bode_sweep;
 mod chain;
 mod cli;
 mod cli_time;
+mod conformance;
 mod convergence;
 mod differential;
 mod energy;

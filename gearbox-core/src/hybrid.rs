@@ -281,9 +281,16 @@ impl<const N: usize> Trajectory<N> {
     }
 
     /// `∫ x_i dt` from the start to every output time (an angle from its speed, where the
-    /// train keeps no absolute angle), by 5-point Gauss–Legendre on every step's
-    /// interpolant: exact for the solvers' polynomials of degree ≤ 9.
+    /// train keeps no absolute angle): [`integral_at`](Self::integral_at) the output times.
     pub fn integral(&self, i: usize) -> Vec<f64> {
+        self.integral_at(i, &self.t)
+    }
+
+    /// `∫ x_i dt` from the start to each of `times`, which must be non-decreasing, by
+    /// 5-point Gauss–Legendre on every step's interpolant: exact for the solvers'
+    /// polynomials of degree ≤ 9. A time before the start gives 0, one after the end the
+    /// integral over the whole run. One pass over the steps: O(steps + times).
+    pub fn integral_at(&self, i: usize, times: &[f64]) -> Vec<f64> {
         const GX: [f64; 5] = [
             -0.906_179_845_938_664,
             -0.538_469_310_105_683,
@@ -306,31 +313,21 @@ impl<const N: usize> Trajectory<N> {
                 .sum::<f64>()
                 * r
         };
-        // Cumulative integral at every step end, per segment.
-        let mut out = Vec::with_capacity(self.t.len());
+        let mut steps = self.segments.iter().flat_map(|seg| seg.dense.steps());
+        let mut current = steps.next();
+        // The integral up to the start of `current`.
         let mut base = 0.0;
-        let mut seg_start: Vec<f64> = Vec::new();
-        for seg in &self.segments {
-            seg_start.push(base);
-            for s in seg.dense.steps() {
+        let mut out = Vec::with_capacity(times.len());
+        for &t in times {
+            while let Some(s) = current.filter(|s| s.t1() <= t) {
                 base += quad(s, s.t0(), s.t1());
+                current = steps.next();
             }
-        }
-        for (k, &t) in self.t.iter().enumerate() {
-            let si = self.segment[k];
-            let seg = &self.segments[si];
-            let mut acc = seg_start[si];
-            for s in seg.dense.steps() {
-                if s.t1() <= t {
-                    acc += quad(s, s.t0(), s.t1());
-                } else {
-                    if s.t0() < t {
-                        acc += quad(s, s.t0(), t);
-                    }
-                    break;
-                }
-            }
-            out.push(acc);
+            let partial = match current {
+                Some(s) if s.t0() < t => quad(s, s.t0(), t),
+                _ => 0.0,
+            };
+            out.push(base + partial);
         }
         out
     }
@@ -527,7 +524,13 @@ pub fn simulate<M: Model<N>, const N: usize>(
             fired: None,
             values: vec![SwitchValues::default(); nsw],
         };
-        let sol = run(&plant, t, t_end, x, &opts.method, &mut guards)?;
+        // A restart continues with the step the previous segment last took (see `run`).
+        let last_h = traj
+            .segments
+            .last()
+            .and_then(|s| s.dense.steps().last())
+            .map(|s| s.h().abs());
+        let sol = run(&plant, t, t_end, x, &opts.method, last_h, &mut guards)?;
         let fired = guards.fired;
         let seg = traj.segments.len();
         let mut stats = sol.stats;
@@ -553,7 +556,17 @@ pub fn simulate<M: Model<N>, const N: usize>(
         }
         // A guard fired (an event) or a breakpoint was reached: decide the mode again.
         let exit = fired.filter(|(ts, _)| *ts == end).map(|(_, e)| e);
-        let (u, n) = u_at(&plant, t);
+        // The inputs just after the switch (t + δ, δ = 1000 event tolerances, short of the
+        // next breakpoint) decide it: at an instant where a slip rate or a torque balance
+        // is exactly zero (a gear reaching its limit while a brake on its shaft is at its
+        // own) the way the inputs are going tells whether the train moves off or stays.
+        let next = breaks[next_break..]
+            .iter()
+            .copied()
+            .find(|&b| b > t)
+            .unwrap_or(tf);
+        let ahead = (t + 1e3 * opts.event_tol * t.abs().max(1.0)).min(0.5 * (t + next));
+        let (u, n) = u_at(&plant, ahead);
         let before = plant.mode;
         let after = complementarity::decide(
             model,
@@ -605,12 +618,21 @@ fn add_stats(into: &mut Stats, s: &Stats) {
 }
 
 /// One segment with the chosen solver, dense output on.
+///
+/// A segment after the first starts Dopri5 and Rodas with `restart_h`, the step the
+/// previous one last took, when given: the state is continuous across a switch, and
+/// Hairer's initial-step rule, `0.01·‖x/sc‖/‖f/sc‖`, is meant for a fresh problem. At a
+/// state of rounding size (two bodies stuck together at rest, x ≈ 1e-16 against
+/// atol = 1e-13) it gives a first step near 1e-17, which the solvers reject as too small
+/// for t (their `0.1·|h| ≤ eps·|t|` check, Hairer's too). Too large a step after a switch
+/// is rejected and cut by the error control. ode45 restarts as MATLAB's event loop does.
 fn run<S: OdeSystem<N>, O: StepObserver<N>, const N: usize>(
     sys: &S,
     t0: f64,
     tf: f64,
     x0: SVector<f64, N>,
     method: &Method,
+    restart_h: Option<f64>,
     obs: &mut O,
 ) -> Result<Solution<N>, SolveError> {
     match method {
@@ -624,6 +646,7 @@ fn run<S: OdeSystem<N>, O: StepObserver<N>, const N: usize>(
         Method::Dopri5(o) => {
             let o = Dopri5Options {
                 dense_output: true,
+                h0: restart_h.or(o.h0),
                 ..o.clone()
             };
             crate::dopri5_observed(sys, t0, tf, x0, &o, obs)
@@ -631,6 +654,7 @@ fn run<S: OdeSystem<N>, O: StepObserver<N>, const N: usize>(
         Method::Rodas(o) => {
             let o = RodasOptions {
                 dense_output: true,
+                h0: restart_h.or(o.h0),
                 ..o.clone()
             };
             crate::rodas_observed(sys, t0, tf, x0, &o, obs)

@@ -73,6 +73,41 @@ fn clutch_locks_at_the_closed_form_time_and_transmits_the_shared_torque() {
     }
 }
 
+#[test]
+fn a_static_capacity_below_the_kinetic_one_holds_the_kinetic_torque() {
+    use clutch_pair::Default as Pair;
+    let mut p = clutch_pair::Params::default();
+    p.c_l = 0.0;
+    // After the lock the clutch must carry (J_l T_e + J_e T_l)/(J_e + J_l) ≈ 35.7 N·m: more
+    // than this static capacity, less than the kinetic one. A clutch holds at least what it
+    // transmits sliding, so it stays locked (taken literally, it could neither stick nor
+    // slide on: the kinetic torque would reverse the slip at once).
+    p.t_s = 30.0;
+    let v = p.values();
+    let t_e = 40.0;
+    let shared = (p.j_l * t_e + p.j_e * p.t_l0) / (p.j_e + p.j_l);
+    assert!(p.t_s < shared && shared < p.t_k);
+    for solver in ["ode45", "dopri5", "stiff"] {
+        let traj = simulate(
+            &Pair,
+            &v,
+            &[Signal::Constant(t_e)],
+            0.0,
+            1.0,
+            SVector::from([150.0, 0.0]),
+            &tight(solver),
+        )
+        .unwrap();
+        let kinds: Vec<EventKind> = traj.events.iter().map(|e| e.kind).collect();
+        assert_eq!(kinds, [EventKind::Lock], "{solver}: {:?}", traj.events);
+        let last = traj.x.len() - 1;
+        let mode = traj.mode_at(last);
+        assert_eq!(mode.phase(0), Phase::Stuck);
+        let torque = Pair.output_in(2, &v, &traj.x[last].data.0[0], &[t_e], &mode);
+        assert_close(torque, shared, 1e-12, shared, "transmitted torque");
+    }
+}
+
 gearbox::gear_train! {
     /// An inertia on a torsional spring to ground with backlash, undamped.
     pub train rattle {
@@ -185,6 +220,53 @@ gearbox::gear_train! {
         torque t -> disc;
         output speed = speed(disc);
         output brake_torque = torque(brake);
+    }
+}
+
+#[test]
+fn a_stuck_brake_sees_a_brief_torque_peak_above_its_capacity() {
+    // Held, the disc's state is constant, so the solver's steps grow long; the torque
+    // 1.02 T_s sin(2π t) exceeds the static capacity only for 6 % of each period, first at
+    // t* = asin(1/1.02)/(2π). The guards are sampled finely enough to follow the sine.
+    use braked::Default as Braked;
+    let p = braked::Params::default();
+    let v = p.values();
+    let sine = Signal::Sine {
+        offset: 0.0,
+        amplitude: 1.02 * p.t_s,
+        frequency: 1.0,
+        phase: 0.0,
+        start: 0.0,
+    };
+    let t_star = (1.0f64 / 1.02).asin() / (2.0 * std::f64::consts::PI);
+    for solver in ["ode45", "dopri5", "stiff"] {
+        let traj = simulate(
+            &Braked,
+            &v,
+            std::slice::from_ref(&sine),
+            0.0,
+            1.0,
+            SVector::zeros(),
+            &tight(solver),
+        )
+        .unwrap();
+        let first = traj
+            .events
+            .first()
+            .unwrap_or_else(|| panic!("{solver}: the brake never broke away"));
+        assert_eq!(
+            first.kind,
+            EventKind::Breakaway,
+            "{solver}: {:?}",
+            traj.events
+        );
+        assert_close(
+            first.t,
+            t_star,
+            1e-10,
+            1.0,
+            &format!("{solver}: breakaway time"),
+        );
     }
 }
 

@@ -105,6 +105,9 @@ pub struct SimOptions {
     /// Events are located to `event_tol·max(|t|, 1)` in time. Default `1e-12`.
     pub event_tol: f64,
     /// Interior points of each step at which the guards are also evaluated. Default `3`.
+    /// A step longer than a sixteenth of the shortest [`Signal::time_scale`] of the inputs
+    /// gets more, so that a guard driven by an oscillating input (a stuck train, whose state
+    /// is constant and whose steps are long) is seen between the step's ends.
     pub guard_points: usize,
     /// Most events (and breakpoints) in a run; more is a chattering model. Default `100_000`.
     pub max_events: usize,
@@ -361,9 +364,16 @@ pub enum SimError {
 }
 
 /// Watches a segment's steps for a guard changing sign.
+/// Guard samples per [`Signal::time_scale`] of the fastest input.
+const GUARD_SAMPLES_PER_SCALE: f64 = 16.0;
+/// Most guard samples in one step.
+const MAX_GUARD_SAMPLES: usize = 4096;
+
 struct Guards<'a, M: Model<N>, const N: usize> {
     plant: &'a SignalPlant<'a, M>,
     points: usize,
+    /// The widest spacing of the guard samples (infinite without oscillating inputs).
+    spacing: f64,
     tol: f64,
     fired: Option<(f64, Exit)>,
     values: Vec<SwitchValues>,
@@ -372,11 +382,7 @@ struct Guards<'a, M: Model<N>, const N: usize> {
 impl<M: Model<N>, const N: usize> Guards<'_, M, N> {
     /// Every guard value at `t` on the step's interpolant.
     fn at(&mut self, step: &DenseStep<N>, t: f64) -> Vec<f64> {
-        let x = if t == step.t1() {
-            step.eval(t)
-        } else {
-            step.eval(t)
-        };
+        let x = step.eval(t);
         let (u, n) = self.plant.u(t);
         self.plant.model.switch_values(
             self.plant.p,
@@ -404,7 +410,14 @@ impl<M: Model<N>, const N: usize> StepObserver<N> for Guards<'_, M, N> {
         let (t0, t1) = (step.t0(), step.t1());
         let mut prev_t = t0;
         let mut prev = self.at(step, t0);
-        let k = self.points + 1;
+        // Samples at most `spacing` apart (capped, so a huge step under a fast sine stays
+        // bounded work; the step control keeps such steps rare).
+        let needed = ((t1 - t0).abs() / self.spacing).ceil();
+        let k = if needed.is_finite() {
+            (self.points + 1).max((needed as usize).min(MAX_GUARD_SAMPLES))
+        } else {
+            self.points + 1
+        };
         for j in 1..=k {
             let t = if j == k {
                 t1
@@ -509,6 +522,11 @@ pub fn simulate<M: Model<N>, const N: usize>(
         events: Vec::new(),
         stats: Stats::default(),
     };
+    let spacing = inputs
+        .iter()
+        .filter_map(Signal::time_scale)
+        .fold(f64::INFINITY, f64::min)
+        / GUARD_SAMPLES_PER_SCALE;
     let (mut t, mut x) = (t0, x0);
     let mut next_break = 0;
     let mut switches = 0usize;
@@ -520,6 +538,7 @@ pub fn simulate<M: Model<N>, const N: usize>(
         let mut guards = Guards {
             plant: &plant,
             points: opts.guard_points,
+            spacing,
             tol: opts.event_tol,
             fired: None,
             values: vec![SwitchValues::default(); nsw],

@@ -329,6 +329,32 @@ impl Signal {
         }
     }
 
+    /// The shortest time over which the signal varies in a way its
+    /// [`breakpoints`](Self::breakpoints) do not capture \[s\]: a sine's period, a chirp's
+    /// shortest period; `None` for a signal that is constant or linear between its
+    /// breakpoints, and for a closure (whose variation is unknown). A simulation samples
+    /// its guards finely enough to follow such a signal.
+    pub fn time_scale(&self) -> Option<f64> {
+        if self.is_constant() {
+            return None;
+        }
+        let min = |a: Option<f64>, b: Option<f64>| match (a, b) {
+            (Some(x), Some(y)) => Some(x.min(y)),
+            (x, None) => x,
+            (None, y) => y,
+        };
+        match self {
+            Signal::Sine { frequency, .. } if frequency.abs() > 0.0 => Some(1.0 / frequency.abs()),
+            Signal::Chirp { f0, f1, .. } if f0.abs().max(f1.abs()) > 0.0 => {
+                Some(1.0 / f0.abs().max(f1.abs()))
+            }
+            Signal::Sum(terms) => terms.iter().fold(None, |acc, s| min(acc, s.time_scale())),
+            Signal::Product(a, b) => min(a.time_scale(), b.time_scale()),
+            Signal::Scale(_, s) => s.time_scale(),
+            _ => None,
+        }
+    }
+
     /// Whether the signal is the same at every time, judged from its structure: a step with
     /// `before == after`, a zero amplitude, a product with a zero constant factor, a sum of
     /// constants… A closure is never taken as constant.

@@ -115,9 +115,22 @@ pub fn switching(
         let (sid, kid, hid, fid) = ids(c);
         let kin = capacity(sw.kinetic.as_ref(), &quote!(#sid), false, true);
         let clip = sw.kind == SwitchKind::Freewheel;
-        let hold = match &sw.holding {
-            Some(h) => capacity(Some(h), &quote!(#sid), false, clip),
-            None => capacity(sw.kinetic.as_ref(), &quote!(#sid), true, clip),
+        let hold = match (&sw.holding, &sw.kinetic) {
+            // A clutch holds at least what it transmits sliding: a static capacity below the
+            // kinetic one at zero slip is taken as the kinetic one (else a slip reaching zero
+            // could neither stick nor slide on). Both unclipped, so a disengaging clutch's
+            // holding capacity still falls through zero.
+            (Some(h), Some(kl)) if sw.kind == SwitchKind::Clutch => {
+                let h = capacity(Some(h), &quote!(#sid), false, false);
+                let k0 = capacity(Some(kl), &quote!(#sid), true, false);
+                quote!({
+                    let __h: D = #h;
+                    let __k0: D = #k0;
+                    if __k0.re() > __h.re() { __k0 } else { __h }
+                })
+            }
+            (Some(h), _) => capacity(Some(h), &quote!(#sid), false, clip),
+            (None, _) => capacity(sw.kinetic.as_ref(), &quote!(#sid), true, clip),
         };
         let forward = match sw.kind {
             SwitchKind::Clutch => quote!(#kid),

@@ -593,3 +593,73 @@ fn linearisation_in_a_mode_is_on_the_modes_own_states() {
     let tau = (q.eta_f * q.j_a + q.j_b * rho * rho) / (q.eta_f * q.c_a + q.c_b * rho * rho);
     assert_close(lin.ss.a[(0, 0)], -1.0 / tau, 1e-12, 1.0, "lossy pole");
 }
+
+#[test]
+fn a_brief_loss_of_contact_inside_one_step_is_found_by_every_solver() {
+    use gearbox::models::backlash_pair;
+    // A driven gear pair bouncing in its play: after its fifth impact the teeth separate for
+    // 0.1 ms and strike again, shorter than one of dopri5's steps at these tolerances; the
+    // deflection's samples at the step's ends and its middle are all in contact. The
+    // reference is ode45 with its step capped at 5 µs, every sample inside the gap.
+    let p = backlash_pair::Params {
+        j1: 0.011755931162094344,
+        r1: 0.07534139422226967,
+        r2: 0.04398138193621315,
+        k: 8407927.600768147,
+        c: 403.27095573445854,
+        b: 0.0008923919577989658,
+        b2: 0.03781562501539867,
+        ..backlash_pair::Params::default()
+    };
+    let v = p.values();
+    let torque = [Signal::Constant(22.11397621273072)];
+    let run = |opts: &SimOptions| {
+        simulate(
+            &backlash_pair::Compliant,
+            &v,
+            &torque,
+            0.0,
+            0.05,
+            SVector::zeros(),
+            opts,
+        )
+        .unwrap()
+        .events
+        .iter()
+        .map(|e| (e.t, e.kind))
+        .collect::<Vec<_>>()
+    };
+    let reference = run(&SimOptions {
+        method: Method::Ode45(Ode45Options {
+            rtol: 1e-10,
+            atol: 1e-14,
+            max_step: Some(5e-6),
+            ..Ode45Options::default()
+        }),
+        ..SimOptions::default()
+    });
+    let gaps: Vec<f64> = reference
+        .windows(2)
+        .filter(|w| w[0].1 == EventKind::Release && w[1].1 == EventKind::Contact)
+        .map(|w| w[1].0 - w[0].0)
+        .collect();
+    assert!(
+        gaps.iter().any(|&g| g < 2e-4),
+        "the reference has no brief gap: {reference:?}"
+    );
+    for (solver, points) in [("ode45", 3), ("dopri5", 3), ("dopri5", 0), ("stiff", 3)] {
+        let events = run(&SimOptions {
+            guard_points: points,
+            ..with_tolerances(solver, 1e-8, 1e-12)
+        });
+        assert_eq!(
+            events.len(),
+            reference.len(),
+            "{solver} with {points} interior samples: {events:?}"
+        );
+        for ((ta, ka), (tb, kb)) in events.iter().zip(&reference) {
+            assert_eq!(ka, kb, "{solver}");
+            assert!((ta - tb).abs() < 1e-7, "{solver}: {ta} vs {tb}");
+        }
+    }
+}

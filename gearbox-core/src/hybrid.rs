@@ -5,24 +5,25 @@
 //!
 //! **Events.** After each accepted step the guards of the mode ([`complementarity::guards`])
 //! are evaluated on the step's continuous extension at its start, at
-//! [`SimOptions::guard_points`] interior points and at its end (a guard that crosses twice
-//! inside a step is seen at an interior point); a sign change is located by the Illinois
+//! [`SimOptions::guard_points`] interior points and at its end, and a guard that crosses
+//! and comes back between two samples is found from its slopes there ([`guards`]); a sign
+//! change is located by the Illinois
 //! method ([`illinois`]) to [`SimOptions::event_tol`] relative in time, the step is cut there,
 //! the mode switched, and the solver restarted from that state. Speeds and deflections are
 //! continuous across a switch; only the mode changes.
 //!
 //! [`complementarity`]: mod@crate::complementarity
 //! [`illinois`]: crate::illinois::illinois
+//! [`guards`]: mod@crate::guards
 
 use nalgebra::{SMatrix, SVector};
 use thiserror::Error;
 
-use crate::complementarity::{self, Exit, ModeError, ModeOptions};
-use crate::model::{Model, Phase, SwitchKind, SwitchMode, SwitchValues};
+use crate::complementarity::{self, ModeError, ModeOptions};
+use crate::guards::{GUARD_SAMPLES_PER_SCALE, Guards};
+use crate::model::{Model, Phase, SwitchKind, SwitchMode};
 use crate::signal::Signal;
-use crate::solver::{
-    DenseOutput, DenseStep, Solution, SolveError, Stats, StepControl, StepObserver,
-};
+use crate::solver::{DenseOutput, DenseStep, Solution, SolveError, Stats, StepObserver};
 use crate::{Dopri5Options, Ode45Options, OdeSystem, RodasOptions, derivatives};
 
 /// The most inputs a model may have in a simulation (they are held on the stack).
@@ -363,98 +364,6 @@ pub enum SimError {
     },
 }
 
-/// Watches a segment's steps for a guard changing sign.
-/// Guard samples per [`Signal::time_scale`] of the fastest input.
-const GUARD_SAMPLES_PER_SCALE: f64 = 16.0;
-/// Most guard samples in one step.
-const MAX_GUARD_SAMPLES: usize = 4096;
-
-struct Guards<'a, M: Model<N>, const N: usize> {
-    plant: &'a SignalPlant<'a, M>,
-    points: usize,
-    /// The widest spacing of the guard samples (infinite without oscillating inputs).
-    spacing: f64,
-    tol: f64,
-    fired: Option<(f64, Exit)>,
-    values: Vec<SwitchValues>,
-}
-
-impl<M: Model<N>, const N: usize> Guards<'_, M, N> {
-    /// Every guard value at `t` on the step's interpolant.
-    fn at(&mut self, step: &DenseStep<N>, t: f64) -> Vec<f64> {
-        let x = step.eval(t);
-        let (u, n) = self.plant.u(t);
-        self.plant.model.switch_values(
-            self.plant.p,
-            &x.data.0[0],
-            &u[..n],
-            &self.plant.mode,
-            &mut self.values,
-        );
-        let mut g = Vec::with_capacity(2 * self.values.len());
-        for (i, v) in self.values.iter().enumerate() {
-            let mode = &self.plant.mode;
-            let [a, b] = complementarity::guards(&M::SWITCHES[i], mode.phase(i), mode.branch(i), v);
-            g.push(a);
-            g.push(b);
-        }
-        g
-    }
-}
-
-impl<M: Model<N>, const N: usize> StepObserver<N> for Guards<'_, M, N> {
-    fn accepted(&mut self, step: &DenseStep<N>) -> StepControl {
-        if M::SWITCHES.is_empty() {
-            return StepControl::Continue;
-        }
-        let (t0, t1) = (step.t0(), step.t1());
-        let mut prev_t = t0;
-        let mut prev = self.at(step, t0);
-        // Samples at most `spacing` apart (capped, so a huge step under a fast sine stays
-        // bounded work; the step control keeps such steps rare).
-        let needed = ((t1 - t0).abs() / self.spacing).ceil();
-        let k = if needed.is_finite() {
-            (self.points + 1).max((needed as usize).min(MAX_GUARD_SAMPLES))
-        } else {
-            self.points + 1
-        };
-        for j in 1..=k {
-            let t = if j == k {
-                t1
-            } else {
-                t0 + (t1 - t0) * (j as f64 / k as f64)
-            };
-            let g = self.at(step, t);
-            // The earliest crossing among the guards that go from ≥ 0 to < 0 here.
-            let mut best: Option<(f64, usize)> = None;
-            for (slot, (&a, &b)) in prev.iter().zip(&g).enumerate() {
-                if !(a >= 0.0 && b < 0.0) {
-                    continue;
-                }
-                let tol = self.tol * t.abs().max(1.0);
-                let mut gi = |s: f64| self.at(step, s)[slot];
-                let ts = crate::illinois::illinois(&mut gi, prev_t, a, t, b, tol, 200);
-                if best.is_none_or(|(tb, _)| ts < tb) {
-                    best = Some((ts, slot));
-                }
-            }
-            if let Some((ts, slot)) = best {
-                self.fired = Some((
-                    ts,
-                    Exit {
-                        element: slot / 2,
-                        slot: slot % 2,
-                    },
-                ));
-                return StepControl::Stop { t: ts };
-            }
-            prev = g;
-            prev_t = t;
-        }
-        StepControl::Continue
-    }
-}
-
 /// Integrate `model` from `x0` at `t0` to `tf` with one signal per input.
 ///
 /// # Errors
@@ -535,14 +444,7 @@ pub fn simulate<M: Model<N>, const N: usize>(
             next_break += 1;
         }
         let t_end = breaks[next_break];
-        let mut guards = Guards {
-            plant: &plant,
-            points: opts.guard_points,
-            spacing,
-            tol: opts.event_tol,
-            fired: None,
-            values: vec![SwitchValues::default(); nsw],
-        };
+        let mut guards = Guards::new(&plant, opts.guard_points, spacing, opts.event_tol);
         // A restart continues with the step the previous segment last took (see `run`).
         let last_h = traj
             .segments

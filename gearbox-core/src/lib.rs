@@ -56,6 +56,7 @@ pub mod system;
 // Solvers.
 pub mod dopri5;
 pub mod dormand_prince;
+pub mod guards;
 pub mod hybrid;
 pub mod illinois;
 pub mod initial;

@@ -62,9 +62,9 @@ fn open_differential_splits_the_torque_equally() {
         "torque on the right side gear",
     );
     let s = Open.structure(&v);
-    for i in 0..2 {
-        for j in 0..2 {
-            assert_close(s.mass[(i, j)], m[i][j], 1e-14, 1.0, "mass matrix");
+    for (i, row) in m.iter().enumerate() {
+        for (j, &mij) in row.iter().enumerate() {
+            assert_close(s.mass[(i, j)], mij, 1e-14, 1.0, "mass matrix");
         }
     }
 }

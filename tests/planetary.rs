@@ -322,9 +322,11 @@ fn compliant_slow_modes_tend_to_the_rigid_ones_as_the_meshes_stiffen() {
     };
     let mut errors = Vec::new();
     for k in [1e8, 1e9, 1e10, 1e11] {
-        let mut p = planetary::Params::default();
-        p.k_sp = k;
-        p.k_rp = k;
+        let p = planetary::Params {
+            k_sp: k,
+            k_rp: k,
+            ..planetary::Params::default()
+        };
         let modal = undamped_modes(
             &planetary::Compliant.structure(&p.values()),
             Normalization::MaxAbs,

@@ -35,8 +35,11 @@ fn with_tolerances(method: &str, rtol: f64, atol: f64) -> SimOptions {
 #[test]
 fn clutch_locks_at_the_closed_form_time_and_transmits_the_shared_torque() {
     use clutch_pair::Default as Pair;
-    let mut p = clutch_pair::Params::default();
-    p.c_l = 0.0; // constant load torque t_l0
+    // A constant load torque t_l0.
+    let p = clutch_pair::Params {
+        c_l: 0.0,
+        ..clutch_pair::Params::default()
+    };
     let v = p.values();
     let (t_e, dw0) = (40.0, 150.0);
     // The engine turns dw0 faster: it slides with T_k until the slip closes at
@@ -76,13 +79,15 @@ fn clutch_locks_at_the_closed_form_time_and_transmits_the_shared_torque() {
 #[test]
 fn a_static_capacity_below_the_kinetic_one_holds_the_kinetic_torque() {
     use clutch_pair::Default as Pair;
-    let mut p = clutch_pair::Params::default();
-    p.c_l = 0.0;
     // After the lock the clutch must carry (J_l T_e + J_e T_l)/(J_e + J_l) ≈ 35.7 N·m: more
     // than this static capacity, less than the kinetic one. A clutch holds at least what it
     // transmits sliding, so it stays locked (taken literally, it could neither stick nor
     // slide on: the kinetic torque would reverse the slip at once).
-    p.t_s = 30.0;
+    let p = clutch_pair::Params {
+        c_l: 0.0,
+        t_s: 30.0,
+        ..clutch_pair::Params::default()
+    };
     let v = p.values();
     let t_e = 40.0;
     let shared = (p.j_l * t_e + p.j_e * p.t_l0) / (p.j_e + p.j_l);
@@ -309,7 +314,7 @@ fn a_brake_holds_below_its_static_capacity_and_breaks_away_at_it() {
         let traj = simulate(
             &Braked,
             &v,
-            &[ramp.clone()],
+            std::slice::from_ref(&ramp),
             0.0,
             1.0,
             SVector::zeros(),
@@ -409,7 +414,7 @@ fn stick_slip_under_a_sine_has_few_events_that_agree_between_solvers() {
         let traj = simulate(
             &Pair,
             &v,
-            &[torque.clone()],
+            std::slice::from_ref(&torque),
             0.0,
             3.0,
             SVector::zeros(),
@@ -660,6 +665,102 @@ fn a_brief_loss_of_contact_inside_one_step_is_found_by_every_solver() {
         for ((ta, ka), (tb, kb)) in events.iter().zip(&reference) {
             assert_eq!(ka, kb, "{solver}");
             assert!((ta - tb).abs() < 1e-7, "{solver}: {ta} vs {tb}");
+        }
+    }
+}
+
+#[test]
+fn a_breakaway_at_the_kinetic_capacity_slides_on_without_a_false_lock() {
+    use clutch_pair::Default as Pair;
+    // The static capacity below the kinetic one: the clutch holds up to the kinetic torque
+    // and breaks away there with zero slip acceleration (the kinetic torque it then
+    // transmits is the torque it held), so the slip grows from zero as (t − t*)², slower
+    // than any solver's error at first. Stuck, it transmits T_c = (J_l T_e + J_e T_l)/(J_e +
+    // J_l); under T_e = ρ t it reaches t_k at t* = ((J_e + J_l) t_k − J_e T_l)/(J_l ρ), and
+    // after it the slip is ρ (t − t*)² / (2 J_e).
+    let p = clutch_pair::Params {
+        c_l: 0.0,
+        t_s: 60.0,
+        ..clutch_pair::Params::default()
+    };
+    let v = p.values();
+    let rho = 200.0;
+    let t_star = ((p.j_e + p.j_l) * p.t_k - p.j_e * p.t_l0) / (p.j_l * rho);
+    let t_end = 1.0;
+    assert!(t_star < t_end);
+    let ramp = Signal::Ramp {
+        start: 0.0,
+        end: 10.0,
+        from: 0.0,
+        to: 10.0 * rho,
+    };
+    for solver in ["ode45", "dopri5", "stiff"] {
+        let traj = simulate(
+            &Pair,
+            &v,
+            std::slice::from_ref(&ramp),
+            0.0,
+            t_end,
+            SVector::from([10.0, 10.0]),
+            &with_tolerances(solver, 1e-8, 1e-12),
+        )
+        .unwrap();
+        let kinds: Vec<EventKind> = traj.events.iter().map(|e| e.kind).collect();
+        assert_eq!(kinds, [EventKind::Breakaway], "{solver}: {:?}", traj.events);
+        assert_close(traj.events[0].t, t_star, 1e-9, 1.0, "breakaway time");
+        let x = traj.x.last().unwrap();
+        let slip = rho * (t_end - t_star).powi(2) / (2.0 * p.j_e);
+        assert_close(x[0] - x[1], slip, 1e-6, slip, "slip at the end");
+    }
+}
+
+#[test]
+fn a_weak_clutch_breaking_away_in_a_driveline_slides_on_in_every_solver() {
+    use gearbox::models::launch;
+    // The launch driveline with a lightly engaged clutch whose static capacity is below its
+    // kinetic one (so it breaks away at the kinetic torque, with zero slip acceleration).
+    // A parameter set of the property tests, where the stiff solver's interpolant once put
+    // the slip a rounding below zero right after the breakaway, and the clutch was taken
+    // as locked again and held a torque above its capacity for the rest of the run.
+    let p = launch::Params {
+        j_cd: 0.006263311923971949,
+        c_static: 0.887132567890384,
+        k_c: 1412.7120620440699,
+        c_c: 1.4487273006067538,
+        j_g2: 0.0011527288515832113,
+        k_p: 4742.216965920918,
+        j_fp: 0.0028791238611231523,
+        r_fp: 0.01611418747557038,
+        r_fr: 0.033734014543269075,
+        j_sg: 0.0016963484105619723,
+        j_v: 174.29182470708986,
+        c_a: 0.018167852451903072,
+        ..launch::Params::default()
+    };
+    let v = p.values();
+    let inputs = [
+        Signal::Constant(35.940218560499),
+        Signal::Constant(0.10765106169164596),
+    ];
+    let mut ends = Vec::new();
+    for solver in ["ode45", "dopri5", "stiff"] {
+        let traj = simulate(
+            &launch::Open,
+            &v,
+            &inputs,
+            0.0,
+            0.05,
+            SVector::zeros(),
+            &with_tolerances(solver, 1e-8, 1e-12),
+        )
+        .unwrap();
+        let kinds: Vec<EventKind> = traj.events.iter().map(|e| e.kind).collect();
+        assert_eq!(kinds, [EventKind::Breakaway], "{solver}: {:?}", traj.events);
+        ends.push(*traj.x.last().unwrap());
+    }
+    for x in &ends[1..] {
+        for i in 0..x.len() {
+            assert_close(x[i], ends[0][i], 1e-6, ends[0].amax(), "final state");
         }
     }
 }

@@ -178,9 +178,20 @@ fn candidates(
     // stay as it is.
     let drifted =
         exit == Some(0) && matches!(previous.0, Forward | Backward) && holder && held(v, zero);
+    // A slip that crossed zero by no more than rounding while it accelerates away in its
+    // direction did not reverse: a breakaway where the kinetic torque equals the holding
+    // one starts with zero slip acceleration, so the slip grows from zero only as fast as
+    // the excess torque, and a solver's interpolant may dip below zero by its error.
+    let dir = match previous.0 {
+        Forward => 1.0,
+        Backward => -1.0,
+        _ => 0.0,
+    };
+    let receding = exit == Some(0) && dir != 0.0 && v.slip.abs() <= zero && v.slip_rate * dir > 0.0;
     if let Some(slot) = exit
         && kind != SwitchKind::Backlash
         && !drifted
+        && !receding
     {
         // The phase whose guard fired is left; a stuck element breaks away in the direction
         // of the limit it reached.
@@ -271,6 +282,7 @@ fn held(v: &SwitchValues, zero: f64) -> bool {
 
 /// The mode at `(x, u)` (time `t`, for messages), given the mode before and the element
 /// whose guard fired, if any.
+#[allow(clippy::too_many_arguments)] // the state, inputs and history the decision reads
 pub fn decide<M: Model<N>, const N: usize>(
     model: &M,
     p: &[f64],
@@ -303,8 +315,8 @@ pub fn decide<M: Model<N>, const N: usize>(
         mode.set_a_drives(i, c.1);
     };
     let mut base = *previous;
-    for i in 0..n {
-        set(&mut base, i, cands[i][0]);
+    for (i, c) in cands.iter().enumerate() {
+        set(&mut base, i, c[0]);
     }
     let check = |mode: &SwitchMode| -> bool {
         let v = values(model, p, x, u, mode);

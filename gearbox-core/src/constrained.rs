@@ -17,6 +17,7 @@ use num_dual::DualNum;
 const DEPENDENT: f64 = 1e-12;
 
 /// Factor `m` in place (`m = L U`, no pivoting, `L` unit lower) for repeated solves.
+#[allow(clippy::needless_range_loop)] // rows r > c of a matrix whose row c is read
 fn factor<D: DualNum<Primitive = f64> + Copy, const S: usize>(m: &mut [[D; S]; S]) {
     for c in 0..S {
         let pivot = m[c][c];
@@ -48,7 +49,7 @@ fn solve<D: DualNum<Primitive = f64> + Copy, const S: usize>(
             let v = lu[r][c] * y[c];
             y[r] -= v;
         }
-        y[r] = y[r] / lu[r][r];
+        y[r] /= lu[r][r];
     }
     y
 }
@@ -108,6 +109,7 @@ pub fn constrained<D: DualNum<Primitive = f64> + Copy, const S: usize, const C: 
                 continue;
             }
             let f = d[i][col] / d[p][col];
+            #[allow(clippy::needless_range_loop)] // row i less f times row p, both of `d`
             for k in col..m {
                 let v = d[p][k];
                 d[i][k] -= f * v;

@@ -16,6 +16,12 @@
 //! before it, located by the Illinois method between the sub-interval's start and the
 //! minimum. A sub-interval whose guard falls and rises more than once is not resolved; the
 //! samples make that rare.
+//!
+//! **Levels.** A mode is accepted with its guards `≥ 0` up to the decision's tolerance
+//! ([`ModeOptions`](crate::ModeOptions)), so a guard may start a segment slightly negative
+//! (a stuck element's torque at its limit by rounding). Such a guard fires when it has
+//! fallen to twice its starting value: a torque that keeps rising past the limit ends the
+//! mode, where a crossing of zero would never come.
 
 use crate::complementarity::{self, Exit};
 use crate::hybrid::SignalPlant;
@@ -42,6 +48,9 @@ pub(crate) struct Guards<'a, M: Model<N>, const N: usize> {
     /// The first guard crossing of the segment: its time and which guard.
     pub(crate) fired: Option<(f64, Exit)>,
     values: Vec<SwitchValues>,
+    /// The level each guard fires at: 0, or twice a negative starting value (see the
+    /// module docs); set at the segment's first step.
+    level: Vec<f64>,
 }
 
 impl<'a, M: Model<N>, const N: usize> Guards<'a, M, N> {
@@ -59,11 +68,21 @@ impl<'a, M: Model<N>, const N: usize> Guards<'a, M, N> {
             tol,
             fired: None,
             values: vec![SwitchValues::default(); M::SWITCHES.len()],
+            level: Vec::new(),
         }
     }
 
-    /// Every guard value at `t` on the step's interpolant.
+    /// Every guard value at `t` on the step's interpolant, less its level.
     fn at(&mut self, step: &DenseStep<N>, t: f64) -> Vec<f64> {
+        let mut g = self.raw(step, t);
+        for (g, l) in g.iter_mut().zip(&self.level) {
+            *g -= l;
+        }
+        g
+    }
+
+    /// Every guard value at `t` on the step's interpolant.
+    fn raw(&mut self, step: &DenseStep<N>, t: f64) -> Vec<f64> {
         let x = step.eval(t);
         let (u, n) = self.plant.u(t);
         self.plant.model.switch_values(
@@ -121,6 +140,13 @@ impl<M: Model<N>, const N: usize> StepObserver<N> for Guards<'_, M, N> {
             return StepControl::Continue;
         }
         let (t0, t1) = (step.t0(), step.t1());
+        if self.level.is_empty() {
+            self.level = self
+                .raw(step, t0)
+                .iter()
+                .map(|&g| 2.0 * g.min(0.0))
+                .collect();
+        }
         let mut prev_t = t0;
         let mut prev = self.at(step, t0);
         // Samples at most `spacing` apart (capped, so a huge step under a fast sine stays

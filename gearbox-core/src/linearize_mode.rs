@@ -135,11 +135,11 @@ pub fn linearize_mode<M: Model<N>, const N: usize>(
             .max_by(|&i, &j| r[i].abs().total_cmp(&r[j].abs()))
             .unwrap_or(0);
         // Eliminate the new pivot from the earlier rows.
-        for k in 0..kept_rows.len() {
-            let f = kept_rows[k][pv] / r[pv];
+        for row in kept_rows.iter_mut() {
+            let f = row[pv] / r[pv];
             if f != 0.0 {
                 for j in 0..N {
-                    kept_rows[k][j] -= f * r[j];
+                    row[j] -= f * r[j];
                 }
             }
         }

@@ -452,7 +452,7 @@ pub(super) fn spring(
         if out.law.is_none() {
             cx.error_spanned_by(
                 &e.key,
-                format!("`energy` belongs to a spring whose stiffness is a law `|d| …`; a linear spring's energy is ½·k·d²"),
+                "`energy` belongs to a spring whose stiffness is a law `|d| …`; a linear spring's energy is ½·k·d²".to_string(),
             );
         } else if matches!(e.value, Expr::Closure(_)) {
             out.energy = law_of(&e.value, "energy");

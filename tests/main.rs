@@ -11,6 +11,7 @@ mod conformance;
 mod convergence;
 mod differential;
 mod energy;
+mod events;
 mod figures;
 mod jacobians;
 mod nonlinear_springs;

@@ -24,7 +24,7 @@
 //! compiles the block path and a large one never compiles (or runs) the one-pass path.
 
 use nalgebra::{DMatrix, SMatrix, SVector};
-use num_dual::{Dual64, DualNum, DualSVec64};
+use num_dual::{Derivative, Dual64, DualNum, DualSVec64};
 
 use crate::Model;
 use crate::model::SwitchMode;
@@ -32,6 +32,17 @@ use crate::params::{ParamError, ParamSet};
 
 fn lift<D: DualNum<Primitive = f64> + Copy>(v: &[f64]) -> Vec<D> {
     v.iter().map(|&a| D::from(a)).collect()
+}
+
+/// Constants as vector duals with an explicit zero derivative, not an absent one. An absent
+/// derivative (`None`) leaves its payload uninitialised, and the optimiser may multiply
+/// that payload speculatively before testing the tag: stack garbage read as a subnormal
+/// float then costs a hundred cycles a multiply (the rigid tiltrotor's Jacobian took
+/// 110 ns instead of 31 ns, depending on the stack contents that unrelated code left).
+fn lift_vec<const K: usize>(v: &[f64]) -> Vec<DualSVec64<K>> {
+    v.iter()
+        .map(|&a| DualSVec64::<K>::new(a, Derivative::some(SVector::zeros())))
+        .collect()
 }
 
 /// The right-hand side, in a switching element mode when one is given (else the model's
@@ -117,8 +128,8 @@ fn one_pass<M: Model<N>, const N: usize>(
     u: &[f64],
     mode: Option<&SwitchMode>,
 ) -> (SVector<f64, N>, SMatrix<f64, N, N>) {
-    let pd: Vec<DualSVec64<N>> = lift(p);
-    let ud: Vec<DualSVec64<N>> = lift(u);
+    let pd: Vec<DualSVec64<N>> = lift_vec(p);
+    let ud: Vec<DualSVec64<N>> = lift_vec(u);
     let xd: [DualSVec64<N>; N] =
         core::array::from_fn(|i| DualSVec64::<N>::from_re(x[i]).derivative(i));
     let f = eval(model, &pd, &xd, &ud, mode);
@@ -192,8 +203,8 @@ fn chunked<M: Model<N>, const N: usize>(
     u: &[f64],
     mode: Option<&SwitchMode>,
 ) -> (SVector<f64, N>, SMatrix<f64, N, N>) {
-    let pd: Vec<DualSVec64<CHUNK>> = lift(p);
-    let ud: Vec<DualSVec64<CHUNK>> = lift(u);
+    let pd: Vec<DualSVec64<CHUNK>> = lift_vec(p);
+    let ud: Vec<DualSVec64<CHUNK>> = lift_vec(u);
     let mut out = heap_zeroed::<N>();
     for j0 in (0..N).step_by(CHUNK) {
         let f = eval(model, &pd, &seed_block(x, j0), &ud, mode);

@@ -26,7 +26,7 @@
 //! 256 per property, or the value of the `PROPTEST_CASES` environment variable:
 //!
 //! ```text
-//! PROPTEST_CASES=2000 cargo test --test integration properties
+//! PROPTEST_CASES=2000 cargo test --release --test integration properties
 //! ```
 //!
 //! (proptest's own `Config::default()` reads `PROPTEST_CASES`, but `Config::with_cases(n)`

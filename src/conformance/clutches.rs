@@ -102,19 +102,12 @@ const COUPLED_COLUMNS: &[(&str, Column)] = &[
 
 /// The mode of a clutch declared flange_a → flange_b.
 const fn mode(element: &'static str) -> Column {
-    Column::Mode {
-        element,
-        sign: -1.0,
-    }
+    Column::mode(element, -1.0)
 }
 
 /// A start flag of a clutch declared flange_a → flange_b.
 const fn start(element: &'static str, forward: bool) -> Column {
-    Column::Start {
-        element,
-        forward,
-        sign: -1.0,
-    }
+    Column::start(element, forward, -1.0)
 }
 
 /// CoupledClutches, 0–1.5 s.
@@ -257,29 +250,9 @@ const FRICTION_COLUMNS: &[(&str, Column)] = &[
         "spring.w_rel",
         Column::Linear(&[(1.0, "speed(inertia1)"), (-1.0, "speed(inertia2)")]),
     ),
-    (
-        "brake.mode",
-        Column::Mode {
-            element: "brake",
-            sign: 1.0,
-        },
-    ),
-    (
-        "brake.startBackward",
-        Column::Start {
-            element: "brake",
-            forward: false,
-            sign: 1.0,
-        },
-    ),
-    (
-        "brake.startForward",
-        Column::Start {
-            element: "brake",
-            forward: true,
-            sign: 1.0,
-        },
-    ),
+    ("brake.mode", Column::mode("brake", 1.0)),
+    ("brake.startBackward", Column::start("brake", false, 1.0)),
+    ("brake.startForward", Column::start("brake", true, 1.0)),
     ("clutch.mode", mode("clutch")),
     ("clutch.startBackward", start("clutch", false)),
     ("clutch.startForward", start("clutch", true)),

@@ -82,52 +82,12 @@ const COLUMNS: &[(&str, Column)] = &[
     ("engine.w", Column::Linear(&[(1.0, "speed(engine)")])),
     ("load.phi", Column::Angle(&[(1.0, "speed(load)")], 0.0)),
     ("load.w", Column::Linear(&[(1.0, "speed(load)")])),
-    (
-        "brake.mode",
-        Column::Mode {
-            element: "brake",
-            sign: 1.0,
-        },
-    ),
-    (
-        "brake.startBackward",
-        Column::Start {
-            element: "brake",
-            forward: false,
-            sign: 1.0,
-        },
-    ),
-    (
-        "brake.startForward",
-        Column::Start {
-            element: "brake",
-            forward: true,
-            sign: 1.0,
-        },
-    ),
-    (
-        "clutch.mode",
-        Column::Mode {
-            element: "clutch",
-            sign: -1.0,
-        },
-    ),
-    (
-        "clutch.startBackward",
-        Column::Start {
-            element: "clutch",
-            forward: false,
-            sign: -1.0,
-        },
-    ),
-    (
-        "clutch.startForward",
-        Column::Start {
-            element: "clutch",
-            forward: true,
-            sign: -1.0,
-        },
-    ),
+    ("brake.mode", Column::mode("brake", 1.0)),
+    ("brake.startBackward", Column::start("brake", false, 1.0)),
+    ("brake.startForward", Column::start("brake", true, 1.0)),
+    ("clutch.mode", Column::mode("clutch", -1.0)),
+    ("clutch.startBackward", Column::start("clutch", false, -1.0)),
+    ("clutch.startForward", Column::start("clutch", true, -1.0)),
 ];
 
 /// SimpleGearShift, 0–5 s.

@@ -98,13 +98,7 @@ const DEMO_COLUMNS: &[(&str, Column)] = &[
         Column::Angle(&[(1.0, "speed(inertia2)")], 0.0),
     ),
     ("Inertia2.w", Column::Linear(&[(1.0, "speed(inertia2)")])),
-    (
-        "gear.mode",
-        Column::Mode {
-            element: "gear",
-            sign: 1.0,
-        },
-    ),
+    ("gear.mode", Column::mode("gear", 1.0)),
 ];
 
 const DEMO2_COLUMNS: &[(&str, Column)] = &[
@@ -115,34 +109,17 @@ const DEMO2_COLUMNS: &[(&str, Column)] = &[
     ("Inertia2.w", Column::Linear(&[(1.0, "speed(inertia2)")])),
     (
         "bearingFriction.mode",
-        Column::Mode {
-            element: "bearing_friction",
-            sign: 1.0,
-        },
+        Column::mode("bearing_friction", 1.0),
     ),
     (
         "bearingFriction.startBackward",
-        Column::Start {
-            element: "bearing_friction",
-            forward: false,
-            sign: 1.0,
-        },
+        Column::start("bearing_friction", false, 1.0),
     ),
     (
         "bearingFriction.startForward",
-        Column::Start {
-            element: "bearing_friction",
-            forward: true,
-            sign: 1.0,
-        },
+        Column::start("bearing_friction", true, 1.0),
     ),
-    (
-        "gear.mode",
-        Column::Mode {
-            element: "gear",
-            sign: 1.0,
-        },
-    ),
+    ("gear.mode", Column::mode("gear", 1.0)),
 ];
 
 /// Demo1's and Demo2's signals: DriveSine (amplitude 10, f = 1 Hz) on Inertia1, the load

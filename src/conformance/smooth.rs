@@ -115,13 +115,23 @@ pub const FIRST: Example = Example {
 };
 
 fn run_first(times: &[f64]) -> Result<Table, ConformanceError> {
-    use first::Rigid as Train;
     let p = first::Params::default().values();
-    let x0 = initial_state(&Train, &p, &named(FIRST_INITIAL))?;
-    let tf = end_time(FIRST.stop, times);
+    run_first_like(first::Rigid, &p, times, FIRST.stop)
+}
+
+/// First or FirstGrounded: the same train, its gear housed on the ground or without a
+/// housing (which is the ground's), the same starts, inputs and columns.
+fn run_first_like<M: crate::Model<3>>(
+    train: M,
+    p: &[f64],
+    times: &[f64],
+    stop: f64,
+) -> Result<Table, ConformanceError> {
+    let x0 = initial_state(&train, p, &named(FIRST_INITIAL))?;
+    let tf = end_time(stop, times);
     let opts = super::dopri5(1e-10, 1e-12);
-    let traj = simulate(&Train, &p, &first_signals(), 0.0, tf, x0, &opts)?;
-    tabulate(&Train, &p, &traj, times, FIRST_COLUMNS)
+    let traj = simulate(&train, p, &first_signals(), 0.0, tf, x0, &opts)?;
+    tabulate(&train, p, &traj, times, FIRST_COLUMNS)
 }
 
 /// FirstGrounded, 0–1 s (its reference is byte-identical to First's).
@@ -135,13 +145,8 @@ pub const FIRST_GROUNDED: Example = Example {
 };
 
 fn run_first_grounded(times: &[f64]) -> Result<Table, ConformanceError> {
-    use first_grounded::Rigid as Train;
     let p = first_grounded::Params::default().values();
-    let x0 = initial_state(&Train, &p, &named(FIRST_INITIAL))?;
-    let tf = end_time(FIRST_GROUNDED.stop, times);
-    let opts = super::dopri5(1e-10, 1e-12);
-    let traj = simulate(&Train, &p, &first_signals(), 0.0, tf, x0, &opts)?;
-    tabulate(&Train, &p, &traj, times, FIRST_COLUMNS)
+    run_first_like(first_grounded::Rigid, &p, times, FIRST_GROUNDED.stop)
 }
 
 crate::gear_train! {

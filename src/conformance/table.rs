@@ -49,6 +49,22 @@ pub enum Column {
     },
 }
 
+impl Column {
+    /// [`Column::Mode`] of `element`.
+    pub const fn mode(element: &'static str, sign: f64) -> Column {
+        Column::Mode { element, sign }
+    }
+
+    /// [`Column::Start`] of `element`.
+    pub const fn start(element: &'static str, forward: bool, sign: f64) -> Column {
+        Column::Start {
+            element,
+            forward,
+            sign,
+        }
+    }
+}
+
 /// Which side of an instant a row shows: a time that is an event (ours or the
 /// reference's) has two rows, the state and mode just before and just after it.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]

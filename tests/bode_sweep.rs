@@ -2,21 +2,10 @@
 //! checked against values derived by hand from the tiltrotor's parameters.
 
 use std::path::{Path, PathBuf};
-use std::process::Command;
 
 use gearbox::nalgebra::Complex;
 
-fn gearbox(args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_gearbox"))
-        .args(args)
-        .output()
-        .expect("run gearbox");
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
-}
+use crate::common::gearbox;
 
 /// A successful run's JSON; a successful run writes nothing on stderr (no progress bar when
 /// stderr is not a terminal).

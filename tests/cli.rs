@@ -1,24 +1,6 @@
 //! The `gearbox` binary, driven as a user would.
 
-use std::process::Command;
-
-fn gearbox(args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_gearbox"))
-        .args(args)
-        .output()
-        .expect("run gearbox");
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
-}
-
-fn json(args: &[&str]) -> serde_json::Value {
-    let (code, out, err) = gearbox(args);
-    assert_eq!(code, 0, "{args:?}: {err}");
-    serde_json::from_str(&out).unwrap_or_else(|e| panic!("{args:?}: not JSON ({e}): {out}"))
-}
+use crate::common::{gearbox, json};
 
 #[test]
 fn models_json_lists_every_model_with_variants_states_and_params() {

@@ -2,27 +2,7 @@
 //! `events` and `samples[].outputs`, on every model; bad signals and names are one-line
 //! usage errors.
 
-use std::process::Command;
-
-use crate::common::assert_close;
-
-fn gearbox(args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_gearbox"))
-        .args(args)
-        .output()
-        .expect("run gearbox");
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
-}
-
-fn json(args: &[&str]) -> serde_json::Value {
-    let (code, out, err) = gearbox(args);
-    assert_eq!(code, 0, "{args:?}: {err}");
-    serde_json::from_str(&out).unwrap_or_else(|e| panic!("{args:?}: not JSON ({e}): {out}"))
-}
+use crate::common::{assert_close, gearbox, json};
 
 #[test]
 fn a_clutch_launch_reports_its_lock_and_the_shared_torque() {

@@ -54,3 +54,23 @@ pub fn random_params(defaults: &[f64], rng: &mut Rng, r: f64) -> Vec<f64> {
         })
         .collect()
 }
+
+/// Run the `gearbox` binary: its exit code, stdout and stderr.
+pub fn gearbox(args: &[&str]) -> (i32, String, String) {
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_gearbox"))
+        .args(args)
+        .output()
+        .expect("run gearbox");
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+/// A successful run's stdout as JSON.
+pub fn json(args: &[&str]) -> serde_json::Value {
+    let (code, out, err) = gearbox(args);
+    assert_eq!(code, 0, "{args:?}: {err}");
+    serde_json::from_str(&out).unwrap_or_else(|e| panic!("{args:?}: not JSON ({e}): {out}"))
+}

@@ -11,7 +11,7 @@ use gearbox::nalgebra::SVector;
 use gearbox::tube::{Table, format_results};
 use gearbox::{Dopri5Options, Method, ParamSet, Signal, SimOptions, simulate};
 
-use crate::common::assert_close;
+use crate::common::{assert_close, gearbox};
 
 fn msl_dir() -> Option<PathBuf> {
     let dir = default_msl_dir();
@@ -345,18 +345,6 @@ fn a_shaft_phi_rel_is_minus_its_deflection_and_angles_integrate_the_speeds() {
         assert_close(t.columns[1][k], t.columns[2][k], 1e-9, 1.0, "phi_rel");
     }
     assert_eq!(t.columns[3][0], 0.3, "an angle starts at its start value");
-}
-
-fn gearbox(args: &[&str]) -> (i32, String, String) {
-    let out = std::process::Command::new(env!("CARGO_BIN_EXE_gearbox"))
-        .args(args)
-        .output()
-        .expect("run gearbox");
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
 }
 
 #[test]

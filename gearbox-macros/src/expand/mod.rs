@@ -6,6 +6,7 @@
 //! * `variant.rs`: one variant's type and its `Model` impl.
 
 mod code;
+mod energy;
 mod switching;
 mod text;
 mod variant;

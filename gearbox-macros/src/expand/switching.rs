@@ -360,7 +360,7 @@ pub fn switching(
             }
         }
     });
-    let (_, p_in, p_diss) = code::energy_power(train, v);
+    let (_, p_in, p_diss) = super::energy::energy_power(train, v);
     let (icode, dcode) = (p_in.code(), p_diss.code());
     let sw_diss = v
         .switches

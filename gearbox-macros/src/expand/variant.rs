@@ -144,7 +144,7 @@ pub fn variant(train: &Train, v: &Variant) -> TokenStream {
     let fcode = &f.code;
     let (acode, derivs, force_defs) = code::derivatives(train, v, &f);
     let dcode = derivs.iter().map(Sym::code);
-    let (energy, p_in, p_diss) = code::energy_power(train, v);
+    let (energy, p_in, p_diss) = super::energy::energy_power(train, v);
     let (ecode, icode, dscode) = (energy.code(), p_in.code(), p_diss.code());
     let outputs = v.outputs.iter().enumerate().map(|(i, o)| {
         let c = match o {

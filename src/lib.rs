@@ -44,7 +44,10 @@
 //! assert!((f[0] - 1.0 / (0.01 + 0.05 / 16.0)).abs() < 1e-12);
 //! ```
 
+extern crate self as gearbox;
+
 pub mod bench;
+pub mod cli;
 pub mod conformance;
 pub mod figures;
 pub mod output;

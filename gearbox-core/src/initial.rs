@@ -16,10 +16,12 @@ use crate::model::Model;
 #[derive(Clone, Debug, Error, PartialEq)]
 pub enum InitialError {
     /// No state or quantity of that name.
-    #[error("`{name}` is not a state or a named quantity of {model} ({known})")]
+    #[error("`{name}` is not a state or a named quantity of {model}{hint} ({known})")]
     Unknown {
         /// The name given.
         name: String,
+        /// `; did you mean `x`?` when a known name is close, else empty.
+        hint: String,
         /// The model.
         model: String,
         /// What may be named.
@@ -86,6 +88,7 @@ pub fn initial_state_from<M: Model<N>, const N: usize>(
                     );
                     return Err(InitialError::Unknown {
                         name: name.clone(),
+                        hint: crate::catalog::hint(name, &known),
                         model: format!("{} / {}", M::TRAIN, M::VARIANT),
                         known: known.join(", "),
                     });

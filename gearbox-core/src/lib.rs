@@ -46,6 +46,7 @@
 //! ```
 
 pub mod block_solve;
+pub mod catalog;
 pub mod complementarity;
 pub mod constrained;
 pub mod derivatives;
@@ -118,6 +119,7 @@ pub use verify::{
     EquationCheck, VerifyError, VerifyOptions, VerifyReport, verify_jacobian, verify_rhs,
 };
 
+pub use catalog::{Catalog, LookupError};
 pub use derivatives::{
     energy_residual, energy_residual_in, jacobian_u, jacobian_u_in, jacobian_x, jacobian_x_in,
     output_row, rhs, sensitivity,

@@ -34,10 +34,12 @@ pub struct ParamInfo {
 #[derive(Clone, Debug, PartialEq, Error)]
 pub enum ParamError {
     /// The name is not a parameter of this train.
-    #[error("unknown parameter `{name}` (known: {known})")]
+    #[error("unknown parameter `{name}`{hint} (known: {known})")]
     Unknown {
         /// The name asked for.
         name: String,
+        /// `; did you mean `x`?` when a declared name is close, else empty.
+        hint: String,
         /// The declared names, comma-separated.
         known: String,
     },
@@ -113,6 +115,10 @@ pub trait ParamSet: Clone + core::fmt::Debug + Default + PartialEq + Send + Sync
             .position(|i| i.name == name)
             .ok_or_else(|| ParamError::Unknown {
                 name: name.to_string(),
+                hint: crate::catalog::hint(
+                    name,
+                    &Self::INFO.iter().map(|i| i.name).collect::<Vec<_>>(),
+                ),
                 known: Self::INFO
                     .iter()
                     .map(|i| i.name)

@@ -37,90 +37,43 @@ pub use planetary_train::planetary;
 pub use tiltrotor_train::tiltrotor;
 pub use two_stage_train::two_stage;
 
-use gearbox_core::{TrainInfo, VariantVisitor};
+use gearbox_core::{Catalog, TrainInfo, VariantVisitor};
+
+pub use gearbox_core::LookupError;
+
+gearbox_core::catalog! {
+    /// The built-in trains as a [`Catalog`], the one the `gearbox` command serves.
+    pub struct Builtin {
+        tiltrotor,
+        oscillator,
+        two_stage,
+        planetary,
+        driveline,
+        launch,
+        clutch_pair,
+        backlash_pair,
+        lossy_pair,
+        shaft10,
+        shaft50,
+        shaft200,
+    }
+}
 
 /// Every built-in train.
-pub const TRAINS: &[TrainInfo] = &[
-    tiltrotor::INFO,
-    oscillator::INFO,
-    two_stage::INFO,
-    planetary::INFO,
-    driveline::INFO,
-    launch::INFO,
-    clutch_pair::INFO,
-    backlash_pair::INFO,
-    lossy_pair::INFO,
-    shaft10::INFO,
-    shaft50::INFO,
-    shaft200::INFO,
-];
+pub const TRAINS: &[TrainInfo] = Builtin::TRAINS;
 
-/// Why a model or variant name was not found.
-#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
-pub enum LookupError {
-    /// No train of that name.
-    #[error("unknown model `{name}` (models: {known})")]
-    Model {
-        /// The name asked for.
-        name: String,
-        /// Known models.
-        known: String,
-    },
-    /// The train has no variant of that name.
-    #[error("model `{model}` has no variant `{name}` (variants: {known})")]
-    Variant {
-        /// The model.
-        model: String,
-        /// The name asked for.
-        name: String,
-        /// Known variants.
-        known: String,
-    },
-}
-
-/// The train of this name.
+/// The built-in train of this name.
 pub fn train(name: &str) -> Result<&'static TrainInfo, LookupError> {
-    TRAINS
-        .iter()
-        .find(|t| t.name == name)
-        .ok_or_else(|| LookupError::Model {
-            name: name.to_string(),
-            known: TRAINS.iter().map(|t| t.name).collect::<Vec<_>>().join(", "),
-        })
+    let builtin: &'static Builtin = &Builtin;
+    builtin.train(name)
 }
 
-/// Call `visitor` with the named variant of the named model (the default variant when
-/// `variant` is `None`).
+/// Call `visitor` with the named variant of the named built-in model (the default variant
+/// when `variant` is `None`).
 pub fn visit<V: VariantVisitor>(
     model: &str,
     variant: Option<&str>,
     visitor: V,
 ) -> Result<V::Output, LookupError> {
-    let info = train(model)?;
-    let v = variant.unwrap_or(info.variants[0].name);
-    let out = match info.name {
-        "tiltrotor" => tiltrotor::visit(v, visitor),
-        "oscillator" => oscillator::visit(v, visitor),
-        "two_stage" => two_stage::visit(v, visitor),
-        "planetary" => planetary::visit(v, visitor),
-        "driveline" => driveline::visit(v, visitor),
-        "launch" => launch::visit(v, visitor),
-        "clutch_pair" => clutch_pair::visit(v, visitor),
-        "backlash_pair" => backlash_pair::visit(v, visitor),
-        "lossy_pair" => lossy_pair::visit(v, visitor),
-        "shaft10" => shaft10::visit(v, visitor),
-        "shaft50" => shaft50::visit(v, visitor),
-        "shaft200" => shaft200::visit(v, visitor),
-        _ => None,
-    };
-    out.ok_or_else(|| LookupError::Variant {
-        model: model.to_string(),
-        name: v.to_string(),
-        known: info
-            .variants
-            .iter()
-            .map(|v| v.name)
-            .collect::<Vec<_>>()
-            .join(", "),
-    })
+    Builtin.visit(model, variant, visitor)
 }

@@ -33,6 +33,7 @@ use serde_json::json;
 
 use super::common::{self, ModelArgs, check_writable, write_file};
 use super::{CliError, print_json};
+use gearbox::Catalog;
 use gearbox::plot::{BODE_CHART_SIZE, bode_chart};
 use gearbox::{
     EquilibriumOptions, Model, StateSpace, TransferFunction, VariantVisitor, auto_grid, bode,
@@ -283,6 +284,6 @@ impl VariantVisitor for Visit<'_> {
     }
 }
 
-pub fn run(a: Args) -> Result<(), CliError> {
-    gearbox::models::visit(&a.model.model, a.model.variant.as_deref(), Visit(&a))?
+pub fn run<C: Catalog>(a: Args, catalog: &C) -> Result<(), CliError> {
+    catalog.visit(&a.model.model, a.model.variant.as_deref(), Visit(&a))?
 }

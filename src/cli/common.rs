@@ -32,9 +32,10 @@ fn input_signal<M: Model<N>, const N: usize>(s: &str) -> Result<(usize, Signal),
         .position(|n| *n == name.trim())
         .ok_or_else(|| {
             CliError::Usage(format!(
-                "model `{}` has no input `{}` (inputs: {})",
+                "model `{}` has no input `{}`{} (inputs: {})",
                 M::TRAIN,
                 name.trim(),
+                gearbox::catalog::hint(name.trim(), M::INPUTS),
                 M::INPUTS.join(", ")
             ))
         })?;
@@ -144,8 +145,9 @@ pub fn output<M: Model<N>, const N: usize>(m: &M, name: Option<&str>) -> Result<
     match name {
         Some(n) => m.output_index(n).ok_or_else(|| {
             CliError::Usage(format!(
-                "model `{}` has no output `{n}` (outputs: {})",
+                "model `{}` has no output `{n}`{} (outputs: {})",
                 M::TRAIN,
+                gearbox::catalog::hint(n, M::OUTPUTS),
                 M::OUTPUTS.join(", ")
             ))
         }),

@@ -3,6 +3,7 @@
 use serde_json::json;
 
 use super::{CliError, print_json};
+use gearbox::Catalog;
 use gearbox::{Model, VariantVisitor};
 
 #[derive(clap::Args, Debug)]
@@ -61,6 +62,6 @@ impl VariantVisitor for Show {
     }
 }
 
-pub fn run(a: Args) -> Result<(), CliError> {
-    gearbox::models::visit(&a.model, a.variant.as_deref(), Show { json: a.json })?
+pub fn run<C: Catalog>(a: Args, catalog: &C) -> Result<(), CliError> {
+    catalog.visit(&a.model, a.variant.as_deref(), Show { json: a.json })?
 }

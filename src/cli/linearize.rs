@@ -5,6 +5,7 @@ use serde_json::json;
 
 use super::common::{self, ModelArgs};
 use super::{CliError, print_json};
+use gearbox::Catalog;
 use gearbox::{
     EquilibriumOptions, Model, Normalization, TransferFunction, VariantVisitor, damp, dominant,
     equilibrium, linearize, undamped_modes,
@@ -198,6 +199,6 @@ impl VariantVisitor for Visit<'_> {
     }
 }
 
-pub fn run(a: Args) -> Result<(), CliError> {
-    gearbox::models::visit(&a.model.model, a.model.variant.as_deref(), Visit(&a))?
+pub fn run<C: Catalog>(a: Args, catalog: &C) -> Result<(), CliError> {
+    catalog.visit(&a.model.model, a.model.variant.as_deref(), Visit(&a))?
 }

@@ -1,5 +1,36 @@
-//! Command-line parsing, dispatch and the error contract: one line on stderr, exit code 2
-//! for a user mistake, 1 for a computation that fails.
+//! The `gearbox` command as a library: every command over any [`Catalog`] of trains.
+//!
+//! The built-in `gearbox` binary is [`main`] over [`crate::models::Builtin`]; a crate that
+//! declares its own trains gets the same commands for them with a `main` of three lines:
+//!
+//! ```no_run
+//! use gearbox::{catalog, gear_train};
+//!
+//! gear_train! {
+//!     /// One inertia on a spring to ground.
+//!     pub train spring {
+//!         param j = 0.2;
+//!         param k = 500.0;
+//!         input t;
+//!         body rotor { inertia: j }
+//!         shaft s: rotor -> ground { stiffness: k }
+//!         torque t -> rotor;
+//!         output angle = angle(rotor);
+//!     }
+//! }
+//!
+//! catalog! {
+//!     /// This crate's trains (and, if wanted, built-in ones: `gearbox::models::tiltrotor`).
+//!     pub struct Trains { spring }
+//! }
+//!
+//! fn main() -> std::process::ExitCode {
+//!     gearbox::cli::main(Trains)
+//! }
+//! ```
+//!
+//! The error contract: one line on stderr, exit code 2 for a user mistake (with the valid
+//! values and a "did you mean" where one is close), 1 for a computation that fails.
 
 /// `println!` that never panics: a closed pipe (`gearbox models | head`) just ends output.
 macro_rules! outln {
@@ -25,9 +56,12 @@ mod set;
 mod simulate;
 mod sweep;
 
+use std::ffi::OsString;
 use std::process::ExitCode;
 
-use clap::{Parser, Subcommand};
+use clap::{CommandFactory, FromArgMatches, Parser, Subcommand};
+
+use crate::Catalog;
 
 /// Torsional dynamics of gear trains: the report's tiltrotor gearbox and other trains.
 #[derive(Parser, Debug)]
@@ -39,7 +73,7 @@ pub struct Cli {
 
 #[derive(Subcommand, Debug)]
 pub enum Command {
-    /// List the built-in models with their variants, states and parameters.
+    /// List the models with their variants, states and parameters.
     Models(models::Args),
     /// Print a variant's generated state equations.
     Equations(equations::Args),
@@ -82,8 +116,8 @@ impl CliError {
     }
 }
 
-impl From<gearbox::models::LookupError> for CliError {
-    fn from(e: gearbox::models::LookupError) -> Self {
+impl From<gearbox::LookupError> for CliError {
+    fn from(e: gearbox::LookupError) -> Self {
         CliError::Usage(e.to_string())
     }
 }
@@ -94,22 +128,90 @@ impl From<gearbox::ParamError> for CliError {
     }
 }
 
-pub fn run(cli: Cli) -> Result<(), CliError> {
+/// The stack of the thread [`main`] runs a command on. Every analysis is monomorphised per
+/// model, and an unoptimised build keeps a large model's state vectors and Jacobian blocks
+/// on the stack (the 403-state `shaft200` needs more than the main thread's 8 MB there); an
+/// optimised build needs a fraction of it. Only the pages touched are committed.
+const STACK: usize = 512 << 20;
+
+/// The `gearbox` command over `catalog` with the process's arguments: parses them, runs
+/// the command on a thread with a large stack, prints a failure as one line on stderr
+/// (`NAME: message`, NAME the binary's) and returns the exit code (0, 1 for a computation
+/// that failed, 2 for a usage error).
+pub fn main<C: Catalog + Send + 'static>(catalog: C) -> ExitCode {
+    let args: Vec<OsString> = std::env::args_os().collect();
+    let name = args
+        .first()
+        .and_then(|a| std::path::Path::new(a).file_stem())
+        .and_then(|s| s.to_str())
+        .unwrap_or("gearbox")
+        .to_string();
+    let cli = match parse(&name, args) {
+        Ok(c) => c,
+        Err(e) => return clap_error(&name, e),
+    };
+    let run = std::thread::Builder::new()
+        .name(name.clone())
+        .stack_size(STACK)
+        .spawn(move || run(cli, &catalog));
+    let result = match run.map(|h| h.join()) {
+        Ok(Ok(r)) => r,
+        Ok(Err(_)) => Err(CliError::Failed("internal error (a panic)".into())),
+        Err(e) => Err(CliError::Failed(format!("cannot start: {e}"))),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("{name}: {}", e.one_line());
+            ExitCode::from(e.exit_code())
+        }
+    }
+}
+
+/// Parse a command line (the first item is the program) for the binary `name`.
+pub fn parse<I, T>(name: &str, args: I) -> Result<Cli, clap::Error>
+where
+    I: IntoIterator<Item = T>,
+    T: Into<OsString> + Clone,
+{
+    let mut m = Cli::command()
+        .bin_name(name.to_string())
+        .mut_subcommands(negative_numbers)
+        .try_get_matches_from(args)?;
+    Cli::from_arg_matches_mut(&mut m)
+}
+
+/// Every option of `c` that takes a value accepts a negative number (`--t-end -1` is the
+/// value −1, which the command then judges, not an unknown option `-1`).
+fn negative_numbers(c: clap::Command) -> clap::Command {
+    let ids: Vec<clap::Id> = c
+        .get_arguments()
+        .filter(|a| a.get_action().takes_values())
+        .map(|a| a.get_id().clone())
+        .collect();
+    ids.into_iter()
+        .fold(c, |c, id| c.mut_arg(id, |a| a.allow_negative_numbers(true)))
+}
+
+/// Run a parsed command over `catalog` on the current thread.
+pub fn run<C: Catalog>(cli: Cli, catalog: &C) -> Result<(), CliError> {
     match cli.command {
-        Command::Models(a) => models::run(a),
-        Command::Equations(a) => equations::run(a),
-        Command::Simulate(a) => simulate::run(a),
-        Command::Linearize(a) => linearize::run(a),
-        Command::Bode(a) => bode::run(a),
-        Command::Sweep(a) => sweep::run(a),
+        Command::Models(a) => models::run(a, catalog),
+        Command::Equations(a) => equations::run(a, catalog),
+        Command::Simulate(a) => simulate::run(a, catalog),
+        Command::Linearize(a) => linearize::run(a, catalog),
+        Command::Bode(a) => bode::run(a, catalog),
+        Command::Sweep(a) => sweep::run(a, catalog),
         Command::Report(a) => report::run(a),
         Command::Bench(a) => bench::run(a),
         Command::Conformance(a) => conformance::run(a),
     }
 }
 
-/// Clap's own errors in one line (help and version are printed as clap prints them).
-pub fn clap_error(e: clap::Error) -> ExitCode {
+/// Clap's own errors as one line on stderr (help and version are printed as clap prints
+/// them): the message, the missing arguments or valid values clap lists, its "did you mean"
+/// tip, and the usage line.
+pub fn clap_error(name: &str, e: clap::Error) -> ExitCode {
     use clap::error::ErrorKind;
     match e.kind() {
         ErrorKind::DisplayHelp
@@ -123,17 +225,63 @@ pub fn clap_error(e: clap::Error) -> ExitCode {
             }
         }
         _ => {
-            let text = e.render().to_string();
-            let line = text
-                .lines()
-                .map(str::trim)
-                .find(|l| !l.is_empty())
-                .unwrap_or("invalid arguments")
-                .trim_start_matches("error: ")
-                .to_string();
-            eprintln!("gearbox: {line}");
+            eprintln!("{name}: {}", one_line(&e.render().to_string()));
             ExitCode::from(2)
         }
+    }
+}
+
+/// Clap's rendered error in one line: `error: ` dropped, the indented lines (missing
+/// arguments, possible values) joined to the message, `tip:` lines after `; `, the usage
+/// line as `(usage: …)`, the "For more information" line dropped.
+pub fn one_line(rendered: &str) -> String {
+    let mut message = String::new();
+    let mut tips = Vec::new();
+    let mut usage = None;
+    for line in rendered.lines() {
+        let t = line.trim();
+        if t.is_empty() || t.starts_with("For more information") {
+            continue;
+        }
+        if let Some(u) = t.strip_prefix("Usage:") {
+            usage = Some(u.trim().to_string());
+        } else if let Some(tip) = t.strip_prefix("tip:") {
+            tips.push(did_you_mean(tip.trim()));
+        } else if message.is_empty() {
+            message = t.trim_start_matches("error: ").to_string();
+        } else if let Some(list) = t.strip_prefix('[').and_then(|l| l.strip_suffix(']')) {
+            message.push_str(&format!(" ({list})"));
+        } else {
+            if !message.ends_with(':') {
+                message.push(',');
+            }
+            message.push(' ');
+            message.push_str(t);
+        }
+    }
+    if message.is_empty() {
+        message = "invalid arguments".into();
+    }
+    for t in tips {
+        message.push_str("; ");
+        message.push_str(&t);
+    }
+    if let Some(u) = usage {
+        message.push_str(&format!(" (usage: {u})"));
+    }
+    message
+}
+
+/// Clap's tip "a similar subcommand exists: 'simulate'" as "did you mean 'simulate'?";
+/// other tips as they are.
+fn did_you_mean(tip: &str) -> String {
+    match tip.split_once(" exists: ") {
+        Some((head, names))
+            if head.starts_with("a similar") || head.starts_with("some similar") =>
+        {
+            format!("did you mean {names}?")
+        }
+        _ => tip.to_string(),
     }
 }
 

@@ -1,9 +1,9 @@
-//! `gearbox models`: the built-in trains, their variants, states and parameters.
+//! `gearbox models`: the catalog's trains, their variants, states and parameters.
 
 use serde_json::json;
 
 use super::{CliError, print_json};
-use gearbox::TrainInfo;
+use gearbox::{Catalog, TrainInfo};
 
 #[derive(clap::Args, Debug)]
 pub struct Args {
@@ -23,8 +23,8 @@ pub fn train_json(t: &TrainInfo) -> serde_json::Value {
     })
 }
 
-pub fn run(a: Args) -> Result<(), CliError> {
-    let trains = gearbox::models::TRAINS;
+pub fn run<C: Catalog>(a: Args, catalog: &C) -> Result<(), CliError> {
+    let trains = catalog.trains();
     if a.json {
         return print_json(&json!({ "models": trains.iter().map(train_json).collect::<Vec<_>>() }));
     }

@@ -6,6 +6,7 @@ use serde_json::json;
 
 use super::common::{self, ModelArgs};
 use super::{CliError, print_json};
+use gearbox::Catalog;
 use gearbox::{
     Dopri5Options, EquilibriumOptions, Method, Model, Ode45Options, ParamSet, RodasOptions, Signal,
     SimOptions, StepInfoOptions, SwitchMode, Trajectory, VariantVisitor, equilibrium,
@@ -62,7 +63,7 @@ pub struct Args {
     #[arg(long)]
     pub output: Vec<String>,
     /// Also report the state and every output interpolated at these times, `t1,t2,…`.
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     pub times: Option<String>,
     /// Write the samples to this CSV file (header row with units).
     #[arg(long)]
@@ -566,6 +567,6 @@ impl VariantVisitor for Visit<'_> {
     }
 }
 
-pub fn run(a: Args) -> Result<(), CliError> {
-    gearbox::models::visit(&a.model.model, a.model.variant.as_deref(), Visit(&a))?
+pub fn run<C: Catalog>(a: Args, catalog: &C) -> Result<(), CliError> {
+    catalog.visit(&a.model.model, a.model.variant.as_deref(), Visit(&a))?
 }

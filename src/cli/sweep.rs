@@ -47,6 +47,7 @@ use serde_json::json;
 
 use super::common::{self, ModelArgs, check_writable, write_file};
 use super::{CliError, print_json};
+use gearbox::Catalog;
 use gearbox::nalgebra::SVector;
 use gearbox::plot::{LINE_CHART_SIZE, LineChart, Series, line_chart};
 use gearbox::{
@@ -539,8 +540,8 @@ impl VariantVisitor for Visit<'_> {
     }
 }
 
-pub fn run(a: Args) -> Result<(), CliError> {
-    gearbox::models::visit(&a.model.model, a.model.variant.as_deref(), Visit(&a))?
+pub fn run<C: Catalog>(a: Args, catalog: &C) -> Result<(), CliError> {
+    catalog.visit(&a.model.model, a.model.variant.as_deref(), Visit(&a))?
 }
 
 #[cfg(test)]

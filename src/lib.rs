@@ -6,6 +6,10 @@
 //! the scalar type, for every mesh treatment the declaration lists (`rigid`, `compliant`,
 //! `slip`). Dual numbers then give exact Jacobians, and [`gearbox_core`] does the rest.
 //!
+//! The documentation of [`gear_train!`] is the grammar of the declaration language. The
+//! mathematics the macro implements and the report study the first model comes from are
+//! in [`docs`].
+//!
 //! ```
 //! use gearbox::{gear_train, Model, ParamSet};
 //!
@@ -46,6 +50,24 @@
 
 pub mod bench;
 pub mod conformance;
+pub mod docs {
+    //! The project's documents, the markdown files of `docs/` rendered here:
+    //!
+    //! * [`mathematics`]: what `gear_train!` derives and the engine computes (states,
+    //!   constraint blocks, the deflection basis, the energy identity, modes, events);
+    //! * [`tiltrotor_report`]: the source study, its equations and tables, and what
+    //!   `gearbox report` corrects;
+    //! * the grammar of the declaration language is the documentation of
+    //!   [`gear_train!`](crate::gear_train).
+
+    pub mod mathematics {
+        #![doc = include_str!("../docs/mathematics.md")]
+    }
+
+    pub mod tiltrotor_report {
+        #![doc = include_str!("../docs/tiltrotor-report.md")]
+    }
+}
 pub mod figures;
 pub mod output;
 pub mod plot;

@@ -165,7 +165,9 @@ pub mod __private {
     pub use std::{string::String, vec::Vec};
 }
 
-/// Declare a gear train. See [`gearbox_macros::gear_train_impl`] for the grammar.
+// The grammar reference is the macro's documentation, so that `gear_train!`'s page, here and
+// re-exported by the `gearbox` facade, is the grammar itself (its examples run as doctests).
+#[doc = include_str!("../../gearbox-macros/src/grammar.md")]
 #[macro_export]
 macro_rules! gear_train {
     ($($tt:tt)*) => {

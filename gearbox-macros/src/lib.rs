@@ -15,7 +15,10 @@
 //!    fail; a declaration with errors still emits its types (`fallback.rs`).
 //!
 //! Users write it as `gearbox::gear_train!` (or `gearbox_core::gear_train!`), which passes
-//! the crate path; the grammar reference is on [`gear_train_impl`].
+//! the crate path (`$crate`) to [`gear_train_impl`]. The grammar reference, `grammar.md` in
+//! this crate, is the documentation of that `gear_train!` (in gearbox-core, re-exported by
+//! the facade), where its examples run as doctests; the mathematics of the derivation is
+//! `docs/mathematics.md` in the repository.
 //!
 //! ```
 //! gearbox_core::gear_train! {
@@ -84,7 +87,10 @@ fn expand(input: TokenStream) -> TokenStream {
     }
 }
 
-#[doc = include_str!("grammar.md")]
+/// The expansion behind `gear_train!`: its input is the path to gearbox-core as the
+/// `macro_rules!` wrapper passes it (`$crate`; the generated code names everything through
+/// its hidden `__private` module), a `;`, then the declaration. Write `gearbox::gear_train!`
+/// or `gearbox_core::gear_train!`, whose documentation is the grammar (`grammar.md`).
 #[proc_macro]
 pub fn gear_train_impl(input: proc_macro::TokenStream) -> proc_macro::TokenStream {
     expand(input.into()).into()

@@ -76,6 +76,7 @@ pub mod bode;
 pub mod damp;
 pub mod equilibrium;
 pub mod error;
+pub mod frequency_response;
 pub mod linear_step;
 pub mod linearize;
 pub mod linearize_mode;
@@ -99,11 +100,12 @@ pub use bode::{Bode, Resonance, auto_grid, bode, log_grid};
 pub use damp::{PoleDamping, damp, dominant, dominant_by_report_method};
 pub use equilibrium::{Equilibrium, EquilibriumOptions, equilibrium, newton};
 pub use error::AnalysisError;
+pub use frequency_response::{FrequencyResponse, dc_gains, pole_grid};
 pub use linear_step::{StepResponse, matlab_step_grid, report_step, step_response, zoh};
-pub use linearize::{StateSpace, linearize, linearize_at_equilibrium};
+pub use linearize::{StateSpace, linearize, linearize_at_equilibrium, linearize_outputs};
 pub use linearize_mode::{
     ModeLinearization, consistent_equilibrium, describe as describe_mode, equilibrium_in_mode,
-    linearize_mode,
+    linearize_mode, linearize_mode_outputs,
 };
 pub use modal::{DampedMode, ModalAnalysis, Mode, Normalization, damped_modes, undamped_modes};
 pub use polynomial::{Polynomial, eigenvalues};

@@ -219,14 +219,23 @@ pub fn linearize<M: Model<N>, const N: usize>(
     u_eq: &[f64],
     output_name: &str,
 ) -> Result<StateSpace, AnalysisError> {
+    linearize_outputs(model, params, x_eq, u_eq, &[output_name])
+}
+
+/// [`linearize`] with several outputs (every input–output channel at once): `C` has one row
+/// per name, in order; `D = 0`. All declared outputs: `&M::OUTPUTS`.
+///
+/// Errors: as [`linearize`]; [`AnalysisError::Dimension`] for an empty list.
+pub fn linearize_outputs<M: Model<N>, const N: usize>(
+    model: &M,
+    params: &M::Params,
+    x_eq: &SVector<f64, N>,
+    u_eq: &[f64],
+    outputs: &[&str],
+) -> Result<StateSpace, AnalysisError> {
     const CTX: &str = "linearize";
     params.validate()?;
-    let index = model
-        .output_index(output_name)
-        .ok_or_else(|| AnalysisError::UnknownOutput {
-            name: output_name.to_string(),
-            known: M::OUTPUTS.join(", "),
-        })?;
+    let indices = output_indices(model, outputs)?;
     if u_eq.len() != M::INPUTS.len() {
         return Err(AnalysisError::Dimension {
             context: CTX,
@@ -240,13 +249,45 @@ pub fn linearize<M: Model<N>, const N: usize>(
     let p = params.values();
     let (_, a) = jacobian_x(model, &p, x_eq, u_eq);
     let b = jacobian_u(model, &p, x_eq, u_eq);
-    let c = output_row(model, &p, index, x_eq);
+    let mut c = DMatrix::zeros(indices.len(), N);
+    for (row, &index) in indices.iter().enumerate() {
+        let r = output_row(model, &p, index, x_eq);
+        for j in 0..N {
+            c[(row, j)] = r[j];
+        }
+    }
     StateSpace::new(
         DMatrix::from_iterator(N, N, a.iter().copied()),
         b,
-        DMatrix::from_row_slice(1, N, c.as_slice()),
-        DMatrix::zeros(1, M::INPUTS.len()),
+        c,
+        DMatrix::zeros(indices.len(), M::INPUTS.len()),
     )
+}
+
+/// The indices of the named outputs; an unknown name, or no name at all, is an error.
+pub(crate) fn output_indices<M: Model<N>, const N: usize>(
+    model: &M,
+    outputs: &[&str],
+) -> Result<Vec<usize>, AnalysisError> {
+    if outputs.is_empty() {
+        return Err(AnalysisError::Dimension {
+            context: "linearize",
+            what: "outputs",
+            got: "none".into(),
+            expected: format!("at least one of {}", M::OUTPUTS.join(", ")),
+        });
+    }
+    outputs
+        .iter()
+        .map(|name| {
+            model
+                .output_index(name)
+                .ok_or_else(|| AnalysisError::UnknownOutput {
+                    name: name.to_string(),
+                    known: M::OUTPUTS.join(", "),
+                })
+        })
+        .collect()
 }
 
 /// Solve the equilibrium at constant inputs `u_eq` ([`equilibrium`]) and linearise there.

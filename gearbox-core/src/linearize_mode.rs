@@ -68,13 +68,22 @@ pub fn linearize_mode<M: Model<N>, const N: usize>(
     output_name: &str,
     mode: &SwitchMode,
 ) -> Result<ModeLinearization, AnalysisError> {
+    linearize_mode_outputs(model, params, x, u, &[output_name], mode)
+}
+
+/// [`linearize_mode`] with several outputs: `C` and `D` have one row per name, in order.
+///
+/// Errors: as [`crate::linearize`].
+pub fn linearize_mode_outputs<M: Model<N>, const N: usize>(
+    model: &M,
+    params: &M::Params,
+    x: &SVector<f64, N>,
+    u: &[f64],
+    outputs: &[&str],
+    mode: &SwitchMode,
+) -> Result<ModeLinearization, AnalysisError> {
     params.validate()?;
-    let index = model
-        .output_index(output_name)
-        .ok_or_else(|| AnalysisError::UnknownOutput {
-            name: output_name.to_string(),
-            known: M::OUTPUTS.join(", "),
-        })?;
+    let indices = crate::linearize::output_indices(model, outputs)?;
     if u.len() != M::INPUTS.len() {
         return Err(AnalysisError::Dimension {
             context: "linearize in a mode",
@@ -88,16 +97,20 @@ pub fn linearize_mode<M: Model<N>, const N: usize>(
     let b = jacobian_u_in(model, &p, x, u, Some(mode));
     let a = DMatrix::from_iterator(N, N, a.iter().copied());
     // C and D of the output in this mode (an element's torque depends on the inputs).
-    let c = {
+    let mut c = DMatrix::zeros(indices.len(), N);
+    for (row, &index) in indices.iter().enumerate() {
         let pd: Vec<DualSVec64<N>> = p.iter().map(|&v| DualSVec64::<N>::from(v)).collect();
         let ud: Vec<DualSVec64<N>> = u.iter().map(|&v| DualSVec64::<N>::from(v)).collect();
         let xd: [DualSVec64<N>; N] =
             core::array::from_fn(|i| DualSVec64::<N>::from_re(x[i]).derivative(i));
         let y = model.output_in(index, &pd, &xd, &ud, mode);
         let eps = y.eps.unwrap_generic(nalgebra::Const::<N>, nalgebra::U1);
-        DMatrix::from_fn(1, N, |_, j| eps[j])
-    };
-    let d = DMatrix::from_fn(1, u.len(), |_, k| {
+        for j in 0..N {
+            c[(row, j)] = eps[j];
+        }
+    }
+    let d = DMatrix::from_fn(indices.len(), u.len(), |row, k| {
+        let index = indices[row];
         let pd: Vec<Dual64> = p.iter().map(|&v| Dual64::from(v)).collect();
         let xd: [Dual64; N] = core::array::from_fn(|i| Dual64::from(x[i]));
         let ud: Vec<Dual64> = u

@@ -1,5 +1,8 @@
-//! The energy identity dE/dt = P_in − P_diss (DESIGN §3) for every variant of every model.
+//! The energy identity dE/dt = P_in − P_diss for every variant of every model: the rate of
+//! change of the stored energy (kinetic ½JΩ² of every body, elastic ½kδ² of every spring)
+//! equals the power put in by the inputs less the power the dampers and drags dissipate.
 
+use crate::common::tiltrotor::{P, rigid_dissipation, rigid_energy};
 use crate::common::{Rng, random_params};
 use gearbox::models::tiltrotor::{Params, Rigid};
 use gearbox::nalgebra::SVector;
@@ -69,15 +72,14 @@ fn rigid_energy_equals_hand_expression() {
     for _ in 0..200 {
         let p = random_params(&defaults, &mut rng, 4.0);
         let q: [f64; 3] = core::array::from_fn(|_| rng.uniform(-5.0, 5.0));
-        let (j1, j2, j3, k1, r2, r3) = (p[0], p[1], p[2], p[3], p[5], p[6]);
-        let w2 = r3 / r2 * q[2];
-        let want = 0.5 * (j1 * q[0] * q[0] + j2 * w2 * w2 + j3 * q[2] * q[2] + k1 * q[1] * q[1]);
+        let hand = P::from(&p);
+        let want = rigid_energy(&hand, q);
         let got = Rigid.energy(&p, &q);
         assert!((got - want).abs() <= 1e-13 * want, "{got} vs {want}");
         // Dissipation: B1Ω1² + (c3Ω3 + βΩ3³)Ω3; input power TmΩ1.
         let tm = rng.uniform(-30.0, 30.0);
         let pw = Rigid.power(&p, &q, &[tm]);
-        let diss = p[4] * q[0] * q[0] + (p[7] * q[2] + p[8] * q[2].powi(3)) * q[2];
+        let diss = rigid_dissipation(&hand, q);
         assert!((pw.dissipated - diss).abs() <= 1e-13 * diss.abs().max(1.0));
         assert!((pw.input - tm * q[0]).abs() <= 1e-13 * (tm * q[0]).abs().max(1.0));
     }

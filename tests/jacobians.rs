@@ -1,64 +1,10 @@
 //! Dual-number Jacobians against hand-derived analytic Jacobians and central differences.
 
+use crate::common::tiltrotor::{P, compliant_jacobian, rigid_jacobian, rigid_rhs, slip_jacobian};
 use crate::common::{Rng, assert_close, random_params};
-use crate::tiltrotor_equations::P;
 use gearbox::models::tiltrotor::{Compliant, Params, Rigid, Slip};
 use gearbox::nalgebra::{SMatrix, SVector};
 use gearbox::{Model, ParamSet, jacobian_u, jacobian_x, sensitivity};
-
-/// ∂f/∂x of (20)–(22), by hand.
-pub fn rigid_a(p: &P, q: [f64; 3]) -> [[f64; 3]; 3] {
-    let den = p.j2 * p.r3 * p.r3 + p.j3 * p.r2 * p.r2;
-    [
-        [-p.b1 / p.j1, -p.k1 / p.j1, 0.0], // from (20)
-        [1.0, 0.0, -p.r3 / p.r2],          // from (21)
-        [
-            0.0,
-            p.k1 * p.r2 * p.r3 / den,
-            -p.r2 * p.r2 / den * (p.c3 + 3.0 * p.beta * q[2] * q[2]),
-        ], // from (22)
-    ]
-}
-
-/// ∂f/∂x of the compliant variant, by hand (see `compliant_hand`).
-pub fn compliant_a(p: &P, x: [f64; 5]) -> [[f64; 5]; 5] {
-    let (r2, r3, km, cm) = (p.r2, p.r3, p.k_mesh, p.c_mesh);
-    [
-        [-p.b1 / p.j1, 0.0, 0.0, -p.k1 / p.j1, 0.0],
-        [
-            0.0,
-            -r2 * cm * r2 / p.j2,
-            r2 * cm * r3 / p.j2,
-            p.k1 / p.j2,
-            -r2 * km / p.j2,
-        ],
-        [
-            0.0,
-            r3 * cm * r2 / p.j3,
-            (-r3 * cm * r3 - p.c3 - 3.0 * p.beta * x[2] * x[2]) / p.j3,
-            0.0,
-            r3 * km / p.j3,
-        ],
-        [1.0, -1.0, 0.0, 0.0, 0.0],
-        [0.0, r2, -r3, 0.0, 0.0],
-    ]
-}
-
-/// ∂f/∂x of the slipping variant, by hand.
-fn slip_a(p: &P, x: [f64; 4]) -> [[f64; 4]; 4] {
-    let (r2, r3, cm) = (p.r2, p.r3, p.c_mesh);
-    [
-        [-p.b1 / p.j1, 0.0, 0.0, -p.k1 / p.j1],
-        [0.0, -r2 * cm * r2 / p.j2, r2 * cm * r3 / p.j2, p.k1 / p.j2],
-        [
-            0.0,
-            r3 * cm * r2 / p.j3,
-            (-r3 * cm * r3 - p.c3 - 3.0 * p.beta * x[2] * x[2]) / p.j3,
-            0.0,
-        ],
-        [1.0, -1.0, 0.0, 0.0],
-    ]
-}
 
 /// Central differences of the model's f64 rhs, step scaled to each coordinate.
 fn central<M: Model<N>, const N: usize>(
@@ -135,17 +81,17 @@ fn check<M: Model<N>, const N: usize>(
 
 #[test]
 fn rigid_jacobians_equal_hand_derivation_and_central_differences() {
-    check(Rigid, rigid_a, 30);
+    check(Rigid, rigid_jacobian, 30);
 }
 
 #[test]
 fn compliant_jacobians_equal_hand_derivation_and_central_differences() {
-    check(Compliant, compliant_a, 31);
+    check(Compliant, compliant_jacobian, 31);
 }
 
 #[test]
 fn slip_jacobians_equal_hand_derivation_and_central_differences() {
-    check(Slip, slip_a, 32);
+    check(Slip, slip_jacobian, 32);
 }
 
 #[test]
@@ -159,22 +105,20 @@ fn parameter_sensitivities_equal_hand_derivatives() {
         let q: [f64; 3] = core::array::from_fn(|_| rng.uniform(-5.0, 5.0));
         let tm = rng.uniform(-40.0, 40.0);
         let x = SVector::from(q);
-        let den = p.j2 * p.r3 * p.r3 + p.j3 * p.r2 * p.r2;
+        let den = p.den();
+        let f = rigid_rhs(&p, q, tm).0;
         // ∂f/∂k1 = [−q2/J1, 0, R2R3·q2/den]
         let s = sensitivity(&Rigid, &params, "k1", &x, &[tm]).unwrap();
         let want = [-q[1] / p.j1, 0.0, p.r2 * p.r3 * q[1] / den];
         // ∂f/∂β = [0, 0, −R2²·q3³/den]
         let sb = sensitivity(&Rigid, &params, "beta", &x, &[tm]).unwrap();
         let want_b = [0.0, 0.0, -p.r2 * p.r2 * q[2].powi(3) / den];
-        // ∂f/∂J1 = [−f1/J1, 0, 0]
+        // ∂f/∂J1 = [−f[0]/J1, 0, 0], f the right-hand side (20)–(22)
         let sj = sensitivity(&Rigid, &params, "j1", &x, &[tm]).unwrap();
-        let f1 = (tm - p.k1 * q[1] - p.b1 * q[0]) / p.j1;
-        let want_j = [-f1 / p.j1, 0.0, 0.0];
-        // ∂f/∂J3 = [0, 0, −f3·R2²/den]
+        let want_j = [-f[0] / p.j1, 0.0, 0.0];
+        // ∂f/∂J3 = [0, 0, −f[2]·R2²/den]
         let s3 = sensitivity(&Rigid, &params, "j3", &x, &[tm]).unwrap();
-        let f3 =
-            (p.k1 * p.r2 * p.r3 * q[1] - p.r2 * p.r2 * (p.c3 * q[2] + p.beta * q[2].powi(3))) / den;
-        let want_3 = [0.0, 0.0, -f3 * p.r2 * p.r2 / den];
+        let want_3 = [0.0, 0.0, -f[2] * p.r2 * p.r2 / den];
         for i in 0..3 {
             assert_close(s[i], want[i], 1e-12, want[i].abs(), "∂f/∂k1");
             assert_close(sb[i], want_b[i], 1e-12, want_b[i].abs(), "∂f/∂beta");

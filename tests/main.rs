@@ -3,7 +3,7 @@
 mod common;
 
 mod analytic;
-mod bode_sweep;
+mod bode;
 mod chain;
 mod cli;
 mod cli_time;
@@ -22,6 +22,7 @@ mod readme;
 mod report;
 mod robustness;
 mod simulate;
+mod sweep;
 mod switching;
 mod tiltrotor_equations;
 mod ui;

@@ -5,7 +5,8 @@
 
 use std::sync::OnceLock;
 
-use crate::common::assert_close;
+use crate::common::tiltrotor as hand;
+use crate::common::{assert_close, json, succeeds};
 use gearbox::models::tiltrotor::{Params, Rigid};
 use gearbox::study::{self, Study};
 use gearbox::{EquilibriumOptions, dominant, equilibrium, linearize};
@@ -94,36 +95,19 @@ fn ode45_report_runs_have_matlab_statistics() {
     assert_eq!((b.points, b.steps, b.failed), (245, 61, 0));
 }
 
-/// The equilibrium by hand: q1 = (R3/R2)·q3, K1·q2 = Tm − B1·q1 and K1·R2·R3·q2 = R2²·T(q3)
-/// give Tm = (R2/R3)·T(q3) + B1·(R3/R2)·q3 with T(q3) = c3·q3 + β·q3³, increasing in q3:
-/// solved by bisection. Returns (q3, twist q2, d q2/d Tm).
-fn hand_equilibrium(tm: f64) -> (f64, f64, f64) {
-    let (k1, b1, r2, r3, c3, beta) = (1000.0, 10.0, 0.5, 0.25, 1.5, 5.0);
-    let g = |q3: f64| (r2 / r3) * (c3 * q3 + beta * q3.powi(3)) + b1 * (r3 / r2) * q3 - tm;
-    let (mut lo, mut hi) = (0.0, 100.0);
-    for _ in 0..200 {
-        let mid = 0.5 * (lo + hi);
-        if g(mid) > 0.0 { hi = mid } else { lo = mid }
-    }
-    let q3 = 0.5 * (lo + hi);
-    let q2 = (r2 / r3) * (c3 * q3 + beta * q3.powi(3)) / k1;
-    // Implicit differentiation: dTm/dq3 and dq2/dq3.
-    let dtm = (r2 / r3) * (c3 + 3.0 * beta * q3 * q3) + b1 * r3 / r2;
-    let dq2 = (r2 / r3) * (c3 + 3.0 * beta * q3 * q3) / k1;
-    (q3, q2, dq2 / dtm)
-}
-
 #[test]
 fn corrected_steady_states_and_dc_gain_by_independent_routes() {
     let c = &study().corrected;
-    let (_, y1, gain) = hand_equilibrium(1.0);
+    // The equilibrium by hand (`common::tiltrotor::equilibrium`), and its slope for the gain.
+    let at_1 = hand::equilibrium(1.0);
+    let (y1, gain) = (at_1.q2, at_1.dq2_dtm);
     assert_close(c.twist_dc_gain, gain, 1e-10, gain, "twist DC gain");
     assert_eq!(format!("{:.3e}", c.twist_dc_gain), "4.084e-4");
     for (col, tm, lin, nonlin) in [
         (&c.tm_2, 2.0, "7.949e-4", "8.3007e-4"),
         (&c.tm_30, 30.0, "1.2230e-2", "2.37075e-2"),
     ] {
-        let (_, y, _) = hand_equilibrium(tm);
+        let y = hand::equilibrium(tm).q2;
         assert_close(
             col.nonlinear_steady_state,
             y,
@@ -183,7 +167,7 @@ fn accurate_periods_match_the_linearisation_at_each_torque() {
             printed,
             2e-3,
             printed,
-            "DESIGN's figure",
+            "the period the README prints",
         );
     }
     // The report's 0.21886 s at Tm = 30 is not the physical period.
@@ -192,12 +176,7 @@ fn accurate_periods_match_the_linearisation_at_each_torque() {
 
 #[test]
 fn report_json_has_the_documented_shape() {
-    let out = std::process::Command::new(env!("CARGO_BIN_EXE_gearbox"))
-        .args(["report", "--json"])
-        .output()
-        .unwrap();
-    assert!(out.status.success());
-    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let v = json(&["report", "--json"]);
     for t in ["tm_2", "tm_30"] {
         for k in ["steady_state", "overshoot", "period"] {
             assert!(v["table2"][t][k].is_number(), "table2.{t}.{k}");
@@ -234,12 +213,7 @@ fn report_json_has_the_documented_shape() {
 
 #[test]
 fn report_text_prints_the_tables_and_the_reasons() {
-    let out = std::process::Command::new(env!("CARGO_BIN_EXE_gearbox"))
-        .arg("report")
-        .output()
-        .unwrap();
-    assert!(out.status.success());
-    let s = String::from_utf8(out.stdout).unwrap();
+    let s = succeeds(&["report"]);
     for needle in [
         "Table 2",
         "Table 3",

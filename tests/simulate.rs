@@ -1,21 +1,10 @@
-//! `gearbox simulate` and `gearbox linearize` per DESIGN §6, parsed from their JSON.
+//! `gearbox simulate` and `gearbox linearize`, parsed from their JSON: the time series
+//! (`t`, `states`, `output`, solver `stats`, step-response `metrics`), samples at requested
+//! times, and the linearisation (equilibrium, A, B, C, D, transfer function, poles,
+//! dominant pair, DC gain).
 
-use std::process::Command;
-
-use crate::common::assert_close;
-
-fn json(args: &[&str]) -> serde_json::Value {
-    let out = Command::new(env!("CARGO_BIN_EXE_gearbox"))
-        .args(args)
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{args:?}: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    serde_json::from_slice(&out.stdout).unwrap()
-}
+use crate::common::tiltrotor::{K1, equilibrium};
+use crate::common::{assert_close, json};
 
 #[test]
 fn simulate_json_with_a_parameter_override() {
@@ -48,18 +37,8 @@ fn simulate_json_with_a_parameter_override() {
     }
     // With K1 = 2500 the steady twist is T_nld-determined: K1·q2 = (R2/R3)·T(q3); the
     // equilibrium does not depend on where K1 sits, only q2 scales as 1/K1 (hand route:
-    // Tm = (R2/R3)T(q3) + B1(R3/R2)q3 at Tm = 30, bisection).
-    let (mut lo, mut hi) = (0.0f64, 100.0f64);
-    for _ in 0..200 {
-        let q3 = 0.5 * (lo + hi);
-        if 2.0 * (1.5 * q3 + 5.0 * q3.powi(3)) + 5.0 * q3 > 30.0 {
-            hi = q3
-        } else {
-            lo = q3
-        }
-    }
-    let q3 = lo;
-    let q2 = 2.0 * (1.5 * q3 + 5.0 * q3.powi(3)) / 2500.0;
+    // Tm = (R2/R3)T(q3) + B1(R3/R2)q3 at Tm = 30, by bisection with Table 1's K1, rescaled).
+    let q2 = equilibrium(30.0).q2 * K1 / 2500.0;
     let y_final = v["metrics"]["stepinfo"]["steady_state"].as_f64().unwrap();
     assert_close(y_final, q2, 1e-9, q2, "steady twist with k1 = 2500");
 }

@@ -1,115 +1,11 @@
-//! The generated tiltrotor variants against equations written out by hand: the report's
-//! (20)–(22) for `rigid`, and my own derivation of the compliant and slipping meshes.
+//! The generated tiltrotor variants against equations written out by hand (the fixture
+//! `common::tiltrotor`): the report's (20)–(22) for `rigid`, and the derivation of the
+//! compliant and slipping meshes.
 
+use crate::common::tiltrotor::{P, compliant_rhs, effective_mesh_mass, rigid_rhs, slip_rhs};
 use crate::common::{Rng, assert_close, random_params};
 use gearbox::models::tiltrotor::{self, Compliant, Params, Rigid, Slip};
 use gearbox::{Model, ParamSet};
-
-/// The report's parameters by name, for the hand equations.
-pub struct P {
-    pub j1: f64,
-    pub j2: f64,
-    pub j3: f64,
-    pub k1: f64,
-    pub b1: f64,
-    pub r2: f64,
-    pub r3: f64,
-    pub c3: f64,
-    pub beta: f64,
-    pub k_mesh: f64,
-    pub c_mesh: f64,
-}
-
-impl P {
-    pub fn from(v: &[f64]) -> P {
-        P {
-            j1: v[0],
-            j2: v[1],
-            j3: v[2],
-            k1: v[3],
-            b1: v[4],
-            r2: v[5],
-            r3: v[6],
-            c3: v[7],
-            beta: v[8],
-            k_mesh: v[9],
-            c_mesh: v[10],
-        }
-    }
-}
-
-/// Report equations (20)–(22), with T_nld = c3·q3 + β·q3³ (eq. 11, c3 = 1.5 in the report).
-/// Returns the right-hand side and, per equation, the sum of the magnitudes of its terms
-/// (the scale for a relative comparison that cancellation cannot fool).
-pub fn report_20_22(p: &P, q: [f64; 3], tm: f64) -> ([f64; 3], [f64; 3]) {
-    let t_nld = p.c3 * q[2] + p.beta * q[2].powi(3);
-    let den = p.j2 * p.r3 * p.r3 + p.j3 * p.r2 * p.r2;
-    let t1 = [-p.b1 / p.j1 * q[0], -p.k1 / p.j1 * q[1], tm / p.j1];
-    let t2 = [q[0], -p.r3 / p.r2 * q[2]];
-    let t3 = [p.k1 * p.r2 * p.r3 / den * q[1], -p.r2 * p.r2 / den * t_nld];
-    let f = [t1.iter().sum(), t2.iter().sum(), t3.iter().sum()];
-    let s = [
-        t1.iter().map(|t| t.abs()).sum(),
-        t2.iter().map(|t| t.abs()).sum(),
-        t3.iter().map(|t| t.abs()).sum(),
-    ];
-    (f, s)
-}
-
-/// Compliant mesh, derived by hand. States x = [Ω1, Ω2, Ω3, q = θ1 − θ2, δ = R2θ2 − R3θ3].
-/// The contact force along the line of action is F = k_mesh·δ + c_mesh·δ̇ with
-/// δ̇ = R2Ω2 − R3Ω3; it acts on gear 2 as −R2·F and on gear 3 as +R3·F:
-///   J1 Ω̇1 = Tm − K1 q − B1 Ω1
-///   J2 Ω̇2 = K1 q − R2 F
-///   J3 Ω̇3 = R3 F − (c3 Ω3 + β Ω3³)
-///   q̇ = Ω1 − Ω2,   δ̇ = R2 Ω2 − R3 Ω3
-pub fn compliant_hand(p: &P, x: [f64; 5], tm: f64) -> ([f64; 5], [f64; 5]) {
-    let dd = p.r2 * x[1] - p.r3 * x[2];
-    let f = p.k_mesh * x[4] + p.c_mesh * dd;
-    let fs =
-        (p.k_mesh * x[4]).abs() + (p.c_mesh * p.r2 * x[1]).abs() + (p.c_mesh * p.r3 * x[2]).abs();
-    let t_nld = p.c3 * x[2] + p.beta * x[2].powi(3);
-    let ts = (p.c3 * x[2]).abs() + (p.beta * x[2].powi(3)).abs();
-    (
-        [
-            (tm - p.k1 * x[3] - p.b1 * x[0]) / p.j1,
-            (p.k1 * x[3] - p.r2 * f) / p.j2,
-            (p.r3 * f - t_nld) / p.j3,
-            x[0] - x[1],
-            dd,
-        ],
-        [
-            (tm.abs() + (p.k1 * x[3]).abs() + (p.b1 * x[0]).abs()) / p.j1,
-            ((p.k1 * x[3]).abs() + p.r2 * fs) / p.j2,
-            (p.r3 * fs + ts) / p.j3,
-            x[0].abs() + x[1].abs(),
-            (p.r2 * x[1]).abs() + (p.r3 * x[2]).abs(),
-        ],
-    )
-}
-
-/// Slipping mesh, derived by hand: the contact transmits F = c_mesh·(R2Ω2 − R3Ω3) only,
-/// no spring, so no deflection state. States x = [Ω1, Ω2, Ω3, q = θ1 − θ2].
-pub fn slip_hand(p: &P, x: [f64; 4], tm: f64) -> ([f64; 4], [f64; 4]) {
-    let f = p.c_mesh * (p.r2 * x[1] - p.r3 * x[2]);
-    let fs = (p.c_mesh * p.r2 * x[1]).abs() + (p.c_mesh * p.r3 * x[2]).abs();
-    let t_nld = p.c3 * x[2] + p.beta * x[2].powi(3);
-    let ts = (p.c3 * x[2]).abs() + (p.beta * x[2].powi(3)).abs();
-    (
-        [
-            (tm - p.k1 * x[3] - p.b1 * x[0]) / p.j1,
-            (p.k1 * x[3] - p.r2 * f) / p.j2,
-            (p.r3 * f - t_nld) / p.j3,
-            x[0] - x[1],
-        ],
-        [
-            (tm.abs() + (p.k1 * x[3]).abs() + (p.b1 * x[0]).abs()) / p.j1,
-            ((p.k1 * x[3]).abs() + p.r2 * fs) / p.j2,
-            (p.r3 * fs + ts) / p.j3,
-            x[0].abs() + x[1].abs(),
-        ],
-    )
-}
 
 /// The generated variant against a hand derivation at `samples` random parameter sets
 /// (defaults × [1/5, 5]), states (±10; mesh deflections, in m, ±10 µm) and torques (±50),
@@ -153,7 +49,7 @@ fn check_against_hand<M: Model<N>, const N: usize>(
 
 #[test]
 fn rigid_equals_report_equations_20_to_22() {
-    check_against_hand(Rigid, 20, 2000, report_20_22);
+    check_against_hand(Rigid, 20, 2000, rigid_rhs);
 }
 
 #[test]
@@ -175,12 +71,12 @@ fn rigid_at_the_report_parameters() {
 
 #[test]
 fn compliant_equals_hand_derivation() {
-    check_against_hand(Compliant, 21, 1000, compliant_hand);
+    check_against_hand(Compliant, 21, 1000, compliant_rhs);
 }
 
 #[test]
 fn slip_equals_hand_derivation() {
-    check_against_hand(Slip, 22, 1000, slip_hand);
+    check_against_hand(Slip, 22, 1000, slip_rhs);
 }
 
 #[test]
@@ -232,7 +128,7 @@ fn twist_output_is_theta1_minus_theta2_in_every_variant() {
 #[test]
 fn mesh_damping_default_is_five_percent_of_critical() {
     let p = P::from(&Params::default().values());
-    let m_eff = 1.0 / (p.r2 * p.r2 / p.j2 + p.r3 * p.r3 / p.j3);
+    let m_eff = effective_mesh_mass(&p);
     assert_close(m_eff, 8.0 / 3.0, 1e-15, 1.0, "m_eff");
     let zeta = p.c_mesh / (2.0 * (p.k_mesh * m_eff).sqrt());
     assert_close(zeta, 0.05, 1e-12, 1.0, "mesh damping ratio");

@@ -6,46 +6,43 @@ use gearbox::models::oscillator;
 use gearbox::models::tiltrotor::{Compliant, Params, Rigid, Slip};
 use gearbox::verify::Compared;
 
-use crate::jacobians::{compliant_a, rigid_a};
-use crate::tiltrotor_equations::{P, compliant_hand, slip_hand};
+use crate::common::tiltrotor::{
+    P, compliant_jacobian, compliant_rhs, rigid_jacobian, rigid_rhs, slip_rhs,
+};
 use gearbox::{Model, ParamSet, VerifyError, VerifyOptions, verify_jacobian, verify_rhs};
 
-/// The report's equations (20)–(22), q = (Ω1, θ1 − θ2, Ω3), with the oil drag
-/// T_nld = c3 q3 + β q3³ and the reflected inertia of the {gear 2, gear 3} cluster:
-///   (20) q1' = −(B1/J1) q1 − (K1/J1) q2 + Tm/J1
-///   (21) q2' = q1 − (R3/R2) q3
-///   (22) q3' = K1 R2 R3 / (J2 R3² + J3 R2²) q2 − R2² / (J2 R3² + J3 R2²) T_nld
-/// `sign_20` multiplies the K1 term of (20) (−1 is right), `factor_22` replaces R3 by
-/// `factor_22 · R3` in the numerator of the K1 term of (22) (1 is right).
+/// The report's equations (20)–(22) (`common::tiltrotor::rigid_rhs`), q = (Ω1, θ1 − θ2, Ω3),
+/// made wrong on purpose: `sign_20` is the sign of the K1 term (K1/J1) q2 of (20) (−1 is
+/// right), `factor_22` multiplies the K1 term K1 R2 R3 / (J2 R3² + J3 R2²) q2 of (22), as if
+/// R3 were `factor_22 · R3` in its numerator (1 is right).
 fn report_eqs(p: &[f64], q: &[f64; 3], u: &[f64], sign_20: f64, factor_22: f64) -> [f64; 3] {
     let p = P::from(p);
-    let t_nld = p.c3 * q[2] + p.beta * q[2].powi(3);
-    let den = p.j2 * p.r3 * p.r3 + p.j3 * p.r2 * p.r2;
-    [
-        -p.b1 / p.j1 * q[0] + sign_20 * p.k1 / p.j1 * q[1] + u[0] / p.j1,
-        q[0] - p.r3 / p.r2 * q[2],
-        p.k1 * p.r2 * (factor_22 * p.r3) / den * q[1] - p.r2 * p.r2 / den * t_nld,
-    ]
+    let mut f = rigid_rhs(&p, *q, u[0]).0;
+    let a = rigid_jacobian(&p, *q);
+    // a[0][1] q2 = −(K1/J1) q2 and a[2][1] q2 = K1 R2 R3 / den · q2: the two K1 terms.
+    f[0] += (-sign_20 - 1.0) * a[0][1] * q[1];
+    f[2] += (factor_22 - 1.0) * a[2][1] * q[1];
+    f
 }
 
-/// ∂f/∂x of (20)–(22), by hand (the one in `jacobians.rs`).
+/// ∂f/∂x of (20)–(22), by hand.
 fn report_jacobian(p: &[f64], q: &[f64; 3], _u: &[f64]) -> [[f64; 3]; 3] {
-    rigid_a(&P::from(p), *q)
+    rigid_jacobian(&P::from(p), *q)
 }
 
-/// The compliant mesh by hand (the derivation in `tiltrotor_equations.rs`).
+/// The compliant mesh by hand.
 fn compliant_eqs(p: &[f64], x: &[f64; 5], u: &[f64]) -> [f64; 5] {
-    compliant_hand(&P::from(p), *x, u[0]).0
+    compliant_rhs(&P::from(p), *x, u[0]).0
 }
 
-/// ∂f/∂x of the compliant variant, by hand (the one in `jacobians.rs`).
-fn compliant_jacobian(p: &[f64], x: &[f64; 5], _u: &[f64]) -> [[f64; 5]; 5] {
-    compliant_a(&P::from(p), *x)
+/// ∂f/∂x of the compliant variant, by hand.
+fn compliant_jac(p: &[f64], x: &[f64; 5], _u: &[f64]) -> [[f64; 5]; 5] {
+    compliant_jacobian(&P::from(p), *x)
 }
 
-/// The slipping mesh by hand (the derivation in `tiltrotor_equations.rs`).
+/// The slipping mesh by hand.
 fn slip_eqs(p: &[f64], x: &[f64; 4], u: &[f64]) -> [f64; 4] {
-    slip_hand(&P::from(p), *x, u[0]).0
+    slip_rhs(&P::from(p), *x, u[0]).0
 }
 
 fn failing(report: &gearbox::VerifyReport) -> Vec<(&'static str, Option<&'static str>)> {
@@ -207,7 +204,7 @@ fn hand_derivations_of_the_compliant_and_slip_variants_pass() {
     let report = verify_rhs(&Compliant, compliant_eqs, &opts).expect("valid options");
     assert!(report.passed, "{report}");
     assert_eq!(report.equations[4].state, "deflection(mesh)");
-    let report = verify_jacobian(&Compliant, compliant_jacobian, &opts).expect("valid options");
+    let report = verify_jacobian(&Compliant, compliant_jac, &opts).expect("valid options");
     assert!(report.passed, "{report}");
     let report = verify_rhs(&Slip, slip_eqs, &opts).expect("valid options");
     assert!(report.passed, "{report}");

@@ -1,356 +1,10 @@
-//! `gearbox bode` and `gearbox sweep`, driven as a user would: JSON, CSV and SVG parsed and
-//! checked against values derived by hand from the tiltrotor's parameters.
+//! `gearbox sweep`, driven as a user would: JSON, CSV and SVG parsed and checked against
+//! values derived by hand from the report's tiltrotor (`common::tiltrotor`).
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
-use gearbox::nalgebra::Complex;
-
-use crate::common::gearbox;
-
-/// A successful run's JSON; a successful run writes nothing on stderr (no progress bar when
-/// stderr is not a terminal).
-fn json(args: &[&str]) -> serde_json::Value {
-    let (code, out, err) = gearbox(args);
-    assert_eq!(code, 0, "{args:?}: {err}");
-    assert!(err.is_empty(), "{args:?}: stderr {err:?}");
-    serde_json::from_str(&out).unwrap_or_else(|e| panic!("{args:?}: not JSON ({e}): {out}"))
-}
-
-/// A failing run: the exit code, one line on stderr (returned), nothing on stdout.
-#[track_caller]
-fn fails(args: &[&str], code: i32) -> String {
-    let (c, out, err) = gearbox(args);
-    assert_eq!(c, code, "{args:?}: stdout {out:?}, stderr {err:?}");
-    assert_eq!(err.lines().count(), 1, "{args:?}: stderr {err:?}");
-    assert!(err.starts_with("gearbox: "), "{err:?}");
-    assert!(out.is_empty(), "{args:?}: stdout {out:?}");
-    err
-}
-
-fn temp_dir(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("gearbox-bode-sweep-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
-}
-
-fn s(p: &Path) -> &str {
-    p.to_str().unwrap()
-}
-
-fn f(v: &serde_json::Value) -> f64 {
-    v.as_f64().unwrap_or_else(|| panic!("not a number: {v}"))
-}
-
-fn fs(v: &serde_json::Value) -> Vec<f64> {
-    v.as_array().unwrap().iter().map(f).collect()
-}
-
-// ---------------------------------------------------------------------------------------
-// The tiltrotor by hand (report Table 1; states q1 = Ω1, q2 = θ1 − θ2, q3 = Ω3):
-//   q1' = (Tm − k1 q2 − b1 q1)/J1,  q2' = q1 − ρ q3,  q3' = (ρ k1 q2 − c3 q3 − β q3³)/M,
-//   ρ = R3/R2 = 1/2,  M = J2 ρ² + J3 = 3/4.
-const J1: f64 = 2.0;
-const J2: f64 = 1.0;
-const J3: f64 = 0.5;
-const K1: f64 = 1000.0;
-const B1: f64 = 10.0;
-const R2: f64 = 0.5;
-const R3: f64 = 0.25;
-const C3: f64 = 1.5;
-const BETA: f64 = 5.0;
-
-/// Ω3 at the equilibrium under Tm: Tm = B1 ρ Ω3 + (c3 Ω3 + β Ω3³)/ρ, by Newton.
-fn omega3_eq(tm: f64) -> f64 {
-    let rho = R3 / R2;
-    let mut q = 0.0;
-    for _ in 0..60 {
-        let g = B1 * rho * q + (C3 * q + BETA * q.powi(3)) / rho - tm;
-        let dg = B1 * rho + (C3 + 3.0 * BETA * q * q) / rho;
-        q -= g / dg;
-    }
-    q
-}
-
-/// The twist channel Tm → q2 linearised at Tm = 1, from the equations above:
-/// with d = (c3 + 3β Ω3²)/M, eliminating q3 and q1,
-/// G(s) = (s + d)/J1 / [(s + B1/J1)(s(s + d) + ρ²K1/M) + (K1/J1)(s + d)].
-fn twist_tf(s: Complex<f64>) -> Complex<f64> {
-    let rho = R3 / R2;
-    let m = J2 * rho * rho + J3;
-    let q3 = omega3_eq(1.0);
-    let d = (C3 + 3.0 * BETA * q3 * q3) / m;
-    let num = (s + d) / J1;
-    let den = (s + B1 / J1) * (s * (s + d) + rho * rho * K1 / m) + (s + d) * (K1 / J1);
-    num / den
-}
-
-fn twist_mag(w: f64) -> f64 {
-    twist_tf(Complex::new(0.0, w)).norm()
-}
-
-/// The maximum of |G(jω)| on [a, b] by golden-section search (unimodal there).
-fn golden_max(g: impl Fn(f64) -> f64, mut a: f64, mut b: f64) -> f64 {
-    let r = (5f64.sqrt() - 1.0) / 2.0;
-    for _ in 0..200 {
-        let (c, d) = (b - r * (b - a), a + r * (b - a));
-        if g(c) > g(d) {
-            b = d;
-        } else {
-            a = c;
-        }
-    }
-    (a + b) / 2.0
-}
-
-/// The rigid model's undamped elastic mode: √(K1 (1/J1 + ρ²/(J2ρ² + J3))) = 28.8675 rad/s.
-fn rigid_undamped() -> f64 {
-    let rho = R3 / R2;
-    (K1 * (1.0 / J1 + rho * rho / (J2 * rho * rho + J3))).sqrt()
-}
-
-/// The mesh's effective mass 1/(R2²/J2 + R3²/J3) = 8/3 kg.
-const M_EFF: f64 = 8.0 / 3.0;
-
-// ---------------------------------------------------------------------------------------
-// bode
-
-#[test]
-fn bode_twist_peak_and_magnitudes_against_the_hand_transfer_function() {
-    let v = json(&["bode", "tiltrotor", "--at", "1", "--json"]);
-    assert_eq!(
-        (&v["model"], &v["variant"], &v["output"], &v["input"]),
-        (
-            &"tiltrotor".into(),
-            &"rigid".into(),
-            &"twist".into(),
-            &"tm".into()
-        )
-    );
-    // The default grid: auto_grid, whole decades around the poles and zeros: 0.1 .. 1000.
-    assert_eq!(v["grid"]["auto"], true);
-    let w = fs(&v["w"]);
-    let (mag, phase) = (fs(&v["mag_db"]), fs(&v["phase_deg"]));
-    assert_eq!((w.len(), mag.len(), phase.len()), (400, 400, 400));
-    assert_eq!((w[0], w[399]), (0.1, 1000.0));
-    // Magnitude and phase at every grid frequency against the hand evaluation.
-    for i in 0..w.len() {
-        let g = twist_tf(Complex::new(0.0, w[i]));
-        let db = 20.0 * g.norm().log10();
-        assert!(
-            (mag[i] - db).abs() < 1e-9,
-            "w = {}: {} vs {db} dB",
-            w[i],
-            mag[i]
-        );
-        let dphi = (phase[i] - g.arg().to_degrees()).rem_euclid(360.0);
-        assert!(
-            dphi.min(360.0 - dphi) < 1e-8,
-            "w = {}: phase {}",
-            w[i],
-            phase[i]
-        );
-    }
-    // Unwrapped from 0° at low frequency to −180° (relative degree 2), no jumps.
-    assert!(phase[0].abs() < 1.0 && (phase[399] + 180.0).abs() < 1.0);
-    assert!(phase.windows(2).all(|p| (p[1] - p[0]).abs() < 30.0));
-    // One resonance peak near 28.7 rad/s: the maximum of the hand |G(jω)|...
-    let peaks = v["peaks"].as_array().unwrap();
-    assert_eq!(peaks.len(), 1, "{peaks:?}");
-    let (pw, pdb) = (f(&peaks[0]["w"]), f(&peaks[0]["mag_db"]));
-    let w_hand = golden_max(twist_mag, 20.0, 40.0);
-    assert!((pw - w_hand).abs() < 1e-6 * w_hand, "peak {pw} vs {w_hand}");
-    assert!((pdb - 20.0 * twist_mag(w_hand).log10()).abs() < 1e-9);
-    assert!((pw - 28.705).abs() < 1e-3, "{pw}");
-    // ...and close to ωn√(1 − 2ζ²) of the dominant pair, from the hand denominator's
-    // coefficients: den = J1·[…] = s³ + a2 s² + a1 s + a0 with the real pole −σ deflated,
-    // (s + σ)(s² + 2ζωn s + ωn²).
-    let rho = R3 / R2;
-    let m = J2 * rho * rho + J3;
-    let q3 = omega3_eq(1.0);
-    let d = (C3 + 3.0 * BETA * q3 * q3) / m;
-    let (a2, a1, a0) = (
-        B1 / J1 + d,
-        B1 / J1 * d + rho * rho * K1 / m + K1 / J1,
-        B1 / J1 * rho * rho * K1 / m + K1 / J1 * d,
-    );
-    let mut sigma = 0.0;
-    for _ in 0..100 {
-        let p = -sigma;
-        let (g, dg) = (((p + a2) * p + a1) * p + a0, (3.0 * p + 2.0 * a2) * p + a1);
-        sigma += g / dg;
-    }
-    let (two_zw, wn2) = (a2 - sigma, a0 / sigma);
-    let (wn, zeta) = (wn2.sqrt(), two_zw / (2.0 * wn2.sqrt()));
-    assert!(
-        (wn - 28.837).abs() < 1e-3 && (zeta - 0.0679).abs() < 1e-4,
-        "{wn} {zeta}"
-    );
-    let estimate = wn * (1.0 - 2.0 * zeta * zeta).sqrt();
-    assert!(
-        (pw - estimate).abs() < 1e-3 * estimate,
-        "{pw} vs ωn√(1−2ζ²) = {estimate}"
-    );
-    // The equilibrium and the transfer function are reported alongside.
-    assert!((f(&v["equilibrium"]["x"][2]) - q3).abs() < 1e-12);
-    assert_eq!(fs(&v["tf"]["den"]).len(), 4);
-    assert!((f(&v["dc_gain"]) - twist_mag(0.0)).abs() < 1e-12);
-}
-
-#[test]
-fn bode_grid_options_text_and_svg() {
-    let dir = temp_dir("bode-svg");
-    let svg = dir.join("bode.svg");
-    let v = json(&[
-        "bode",
-        "tiltrotor",
-        "--at",
-        "1",
-        "--from",
-        "1",
-        "--to",
-        "100",
-        "--points",
-        "50",
-        "--svg",
-        s(&svg),
-        "--json",
-    ]);
-    let w = fs(&v["w"]);
-    assert_eq!((w.len(), w[0], w[49]), (50, 1.0, 100.0));
-    for k in 1..50 {
-        // Logarithmic spacing: a constant ratio 100^(1/49).
-        assert!((w[k] / w[k - 1] - 100f64.powf(1.0 / 49.0)).abs() < 1e-12);
-        assert!((f(&v["mag_db"][k]) - 20.0 * twist_mag(w[k]).log10()).abs() < 1e-9);
-    }
-    assert_eq!(v["grid"]["auto"], false);
-    // The chart: title with model, variant and output; two panels of 50 vertices; the peak
-    // marked with its label.
-    let text = std::fs::read_to_string(&svg).unwrap();
-    let doc = roxmltree::Document::parse(&text).expect("well-formed SVG");
-    let texts: Vec<String> = doc
-        .descendants()
-        .filter(|n| n.has_tag_name("text"))
-        .map(|n| n.text().unwrap_or("").trim().to_string())
-        .collect();
-    assert!(
-        texts
-            .iter()
-            .any(|t| t.contains("tiltrotor") && t.contains("rigid") && t.contains("twist")),
-        "{texts:?}"
-    );
-    for want in ["Magnitude (dB)", "Phase (deg)", "Frequency (rad/s)"] {
-        assert!(texts.iter().any(|t| t == want), "no {want:?} in {texts:?}");
-    }
-    let pw = f(&v["peaks"][0]["w"]);
-    let label = format!("{pw:.2} rad/s, {:.1} dB", f(&v["peaks"][0]["mag_db"]));
-    assert!(
-        texts.contains(&label),
-        "no peak label {label:?} in {texts:?}"
-    );
-    let lines = doc
-        .descendants()
-        .filter(|n| n.has_tag_name("polyline"))
-        .filter(|n| n.attribute("points").unwrap().split_whitespace().count() == 50)
-        .count();
-    assert_eq!(lines, 2);
-    // Text output: the peak in the summary.
-    let (code, out, err) = gearbox(&["bode", "tiltrotor", "--at", "1"]);
-    assert_eq!(code, 0, "{err}");
-    assert!(
-        out.contains("resonance peaks") && out.contains("28.705"),
-        "{out}"
-    );
-    // Other outputs and variants: the compliant model's grid reaches past its mesh mode.
-    let v = json(&[
-        "bode",
-        "tiltrotor",
-        "--variant",
-        "compliant",
-        "--at",
-        "1",
-        "--json",
-    ]);
-    assert_eq!(f(&v["grid"]["to"]), 1e5);
-    let v = json(&[
-        "bode",
-        "tiltrotor",
-        "--at",
-        "1",
-        "--output",
-        "output_speed",
-        "--json",
-    ]);
-    assert_eq!(v["output"], "output_speed");
-    let _ = std::fs::remove_dir_all(&dir);
-}
-
-#[test]
-fn bode_usage_errors_are_one_line_exit_2() {
-    let base = ["bode", "tiltrotor", "--at", "1"];
-    let with =
-        |extra: &[&'static str]| -> Vec<&str> { base.iter().chain(extra).copied().collect() };
-    for extra in [
-        &["--points", "0"][..],
-        &["--points", "1"],
-        &["--from", "10", "--to", "1"],
-        &["--from", "5", "--to", "5"],
-        &["--from", "0"],
-        &["--from", "-1"],
-        &["--to", "inf"],
-        &["--from", "NaN"],
-        &["--to", "0.01"], // below the automatic lower end 0.1
-        &["--output", "nope"],
-        &["--set", "j1=0"],
-    ] {
-        fails(&with(extra), 2);
-    }
-    let e = fails(&["bode", "tiltrotor", "--at", "nan"], 2);
-    assert!(e.contains("--at"), "{e}");
-    let e = fails(&with(&["--points", "0"]), 2);
-    assert!(e.contains("--points"), "{e}");
-}
-
-#[test]
-fn bode_unwritable_svg_is_exit_1_and_leaves_no_file() {
-    let e = fails(
-        &[
-            "bode",
-            "tiltrotor",
-            "--at",
-            "1",
-            "--svg",
-            "/nonexistent/dir/x.svg",
-        ],
-        1,
-    );
-    assert!(e.contains("/nonexistent/dir/x.svg"), "{e}");
-    assert!(!Path::new("/nonexistent/dir/x.svg").exists());
-    // A destination that is a folder: the rename fails, the temporary file is removed.
-    let dir = temp_dir("bode-dir");
-    std::fs::create_dir(dir.join("x.svg")).unwrap();
-    fails(
-        &[
-            "bode",
-            "tiltrotor",
-            "--at",
-            "1",
-            "--svg",
-            s(&dir.join("x.svg")),
-        ],
-        1,
-    );
-    let left: Vec<_> = std::fs::read_dir(&dir)
-        .unwrap()
-        .map(|e| e.unwrap().file_name())
-        .collect();
-    assert_eq!(left, ["x.svg"], "{left:?}");
-    assert!(dir.join("x.svg").is_dir());
-    let _ = std::fs::remove_dir_all(&dir);
-}
-
-// ---------------------------------------------------------------------------------------
-// sweep
+use crate::common::tiltrotor::{K1, M_EFF, R2, R3, equilibrium, rigid_undamped};
+use crate::common::{fails, gearbox, num, nums, path_str, quiet_json, temp_dir};
 
 const K_MESH_SWEEP: [&str; 15] = [
     "sweep",
@@ -372,7 +26,7 @@ const K_MESH_SWEEP: [&str; 15] = [
 
 fn k_mesh_sweep(extra: &[&str]) -> serde_json::Value {
     let args: Vec<&str> = K_MESH_SWEEP.iter().chain(extra).copied().collect();
-    json(&args)
+    quiet_json(&args)
 }
 
 #[test]
@@ -384,7 +38,7 @@ fn sweep_k_mesh_mesh_mode_follows_sqrt_k_over_m_eff_and_the_low_mode_stays() {
     );
     let pts = v["points"].as_array().unwrap();
     assert_eq!(pts.len(), 41);
-    let k: Vec<f64> = pts.iter().map(|p| f(&p["value"])).collect();
+    let k: Vec<f64> = pts.iter().map(|p| num(&p["value"])).collect();
     assert_eq!((k[0], k[40]), (1e5, 1e9));
     for (i, ki) in k.iter().enumerate() {
         assert!(
@@ -392,7 +46,7 @@ fn sweep_k_mesh_mesh_mode_follows_sqrt_k_over_m_eff_and_the_low_mode_stays() {
             "{i}: {ki}"
         );
     }
-    let und: Vec<Vec<f64>> = pts.iter().map(|p| fs(&p["undamped"])).collect();
+    let und: Vec<Vec<f64>> = pts.iter().map(|p| nums(&p["undamped"])).collect();
     assert!(
         und.iter().all(|u| u.len() == 2),
         "two elastic modes (one rigid left out)"
@@ -426,7 +80,7 @@ fn sweep_k_mesh_mesh_mode_follows_sqrt_k_over_m_eff_and_the_low_mode_stays() {
         // Damped modes: sorted by ωn, the Im > 0 member of each pair plus the real poles,
         // five poles in all; ζ of a real (stable) pole is 1.
         let modes = p["modes"].as_array().unwrap();
-        let wn: Vec<f64> = modes.iter().map(|m| f(&m["wn"])).collect();
+        let wn: Vec<f64> = modes.iter().map(|m| num(&m["wn"])).collect();
         assert!(wn.windows(2).all(|w| w[0] <= w[1]), "{wn:?}");
         let poles: usize = modes
             .iter()
@@ -434,19 +88,19 @@ fn sweep_k_mesh_mesh_mode_follows_sqrt_k_over_m_eff_and_the_low_mode_stays() {
             .sum();
         assert_eq!(poles, 5);
         for m in modes {
-            let (re, im) = (f(&m["re"]), f(&m["im"]));
-            assert!((f(&m["wn"]) - re.hypot(im)).abs() <= 1e-12 * f(&m["wn"]));
-            assert!((f(&m["zeta"]) + re / re.hypot(im)).abs() < 1e-12);
+            let (re, im) = (num(&m["re"]), num(&m["im"]));
+            assert!((num(&m["wn"]) - re.hypot(im)).abs() <= 1e-12 * num(&m["wn"]));
+            assert!((num(&m["zeta"]) + re / re.hypot(im)).abs() < 1e-12);
             assert_eq!(m["oscillatory"] == true, im > 0.0);
         }
         // The dominant pair stays at ωn ≈ 28.8, ζ ≈ 0.068.
         let pair = modes.iter().find(|m| m["oscillatory"] == true).unwrap();
-        assert!((f(&pair["wn"]) - 28.8).abs() < 0.3, "{pair}");
+        assert!((num(&pair["wn"]) - 28.8).abs() < 0.3, "{pair}");
         // The equilibrium (Ω1, Ω2, Ω3, θ1 − θ2, δ): the rigid model's speeds and twist, and
         // a mesh deflection carrying the shaft torque, k δ = K1 (θ1 − θ2)/R2.
-        let x = fs(&p["equilibrium"]);
+        let x = nums(&p["equilibrium"]);
         assert_eq!(x.len(), 5);
-        let q3 = omega3_eq(1.0);
+        let q3 = equilibrium(1.0).q3;
         assert!((x[2] - q3).abs() < 1e-12 && (x[0] - R3 / R2 * q3).abs() < 1e-12);
         assert!((x[1] - x[0]).abs() < 1e-12);
         let force = K1 * x[3] / R2;
@@ -466,7 +120,13 @@ fn sweep_k_mesh_mesh_mode_follows_sqrt_k_over_m_eff_and_the_low_mode_stays() {
 fn sweep_csv_and_svg() {
     let dir = temp_dir("sweep-files");
     let (csv_path, svg_path) = (dir.join("k.csv"), dir.join("k.svg"));
-    let v = k_mesh_sweep(&["--json", "--csv", s(&csv_path), "--svg", s(&svg_path)]);
+    let v = k_mesh_sweep(&[
+        "--json",
+        "--csv",
+        path_str(&csv_path),
+        "--svg",
+        path_str(&svg_path),
+    ]);
     let pts = v["points"].as_array().unwrap();
     // CSV: a header row with units, 41 data rows, the JSON's numbers exactly.
     let mut r = csv::Reader::from_path(&csv_path).unwrap();
@@ -494,11 +154,11 @@ fn sweep_csv_and_svg() {
     assert_eq!(rows.len(), 41);
     for (row, p) in rows.iter().zip(pts) {
         assert_eq!(row.len(), header.len());
-        let num = |c: usize| row[c].parse::<f64>().unwrap();
-        assert_eq!(num(0), f(&p["value"]));
-        assert_eq!(num(col("undamped_2 [rad/s]")), f(&p["undamped"][1]));
-        assert_eq!(num(col("deflection(mesh) [m]")), f(&p["equilibrium"][4]));
-        assert_eq!(num(col("wn_1 [rad/s]")), f(&p["modes"][0]["wn"]));
+        let cell = |c: usize| row[c].parse::<f64>().unwrap();
+        assert_eq!(cell(0), num(&p["value"]));
+        assert_eq!(cell(col("undamped_2 [rad/s]")), num(&p["undamped"][1]));
+        assert_eq!(cell(col("deflection(mesh) [m]")), num(&p["equilibrium"][4]));
+        assert_eq!(cell(col("wn_1 [rad/s]")), num(&p["modes"][0]["wn"]));
     }
     // Where a point has fewer damped modes than the most (overdamped mesh: 4 vs 3), cells
     // are empty.
@@ -577,7 +237,7 @@ fn sweep_csv_and_svg() {
 
 #[test]
 fn sweep_linear_spacing_and_text() {
-    let v = json(&[
+    let v = quiet_json(&[
         "sweep",
         "tiltrotor",
         "--param",
@@ -596,12 +256,12 @@ fn sweep_linear_spacing_and_text() {
         .as_array()
         .unwrap()
         .iter()
-        .map(|p| f(&p["value"]))
+        .map(|p| num(&p["value"]))
         .collect();
     assert_eq!(k, [500.0, 750.0, 1000.0, 1250.0, 1500.0]);
     // The rigid model's one elastic mode is √(k1 (1/J1 + ρ²/M)): ∝ √k1.
     for (p, k1) in v["points"].as_array().unwrap().iter().zip(&k) {
-        let w = f(&p["undamped"][0]);
+        let w = num(&p["undamped"][0]);
         assert!(
             (w - rigid_undamped() * (k1 / K1).sqrt()).abs() < 1e-9 * w,
             "{w}"
@@ -709,7 +369,7 @@ fn sweep_usage_errors_are_one_line_exit_2() {
             "--points",
             "3",
             "--csv",
-            s(&csv),
+            path_str(&csv),
         ],
         2,
     );
@@ -770,7 +430,7 @@ fn sweep_failures_are_exit_1_naming_the_value_and_write_nothing() {
             "--set",
             "beta=0",
             "--csv",
-            s(&csv),
+            path_str(&csv),
             "--json",
         ],
         1,
@@ -780,7 +440,7 @@ fn sweep_failures_are_exit_1_naming_the_value_and_write_nothing() {
     let left: Vec<_> = std::fs::read_dir(&dir).unwrap().collect();
     assert!(left.is_empty());
     // The same sweep stopping short of 0 succeeds (continuation from each previous point).
-    let v = json(&[
+    let v = quiet_json(&[
         "sweep",
         "tiltrotor",
         "--param",
@@ -799,7 +459,7 @@ fn sweep_failures_are_exit_1_naming_the_value_and_write_nothing() {
     ]);
     for p in v["points"].as_array().unwrap() {
         // Tm = B1 Ω1 at equilibrium when the output gear has no drag.
-        assert!((f(&p["value"]) * f(&p["equilibrium"][0]) - 1.0).abs() < 1e-12);
+        assert!((num(&p["value"]) * num(&p["equilibrium"][0]) - 1.0).abs() < 1e-12);
     }
     let _ = std::fs::remove_dir_all(&dir);
 }

@@ -1,4 +1,11 @@
-//! Shared test helpers: a small deterministic random generator and comparisons.
+//! Shared test helpers: a small deterministic random generator and comparisons, the
+//! harness that runs the built `gearbox` binary ([`cli`], its functions re-exported here)
+//! and the hand-written tiltrotor of the report ([`tiltrotor`]).
+
+pub mod cli;
+pub mod tiltrotor;
+
+pub use cli::{fails, gearbox, json, num, nums, path_str, quiet_json, succeeds, temp_dir};
 
 /// SplitMix64: deterministic, dependency-free random numbers for sampling.
 pub struct Rng(u64);
@@ -53,24 +60,4 @@ pub fn random_params(defaults: &[f64], rng: &mut Rng, r: f64) -> Vec<f64> {
             }
         })
         .collect()
-}
-
-/// Run the `gearbox` binary: its exit code, stdout and stderr.
-pub fn gearbox(args: &[&str]) -> (i32, String, String) {
-    let out = std::process::Command::new(env!("CARGO_BIN_EXE_gearbox"))
-        .args(args)
-        .output()
-        .expect("run gearbox");
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
-}
-
-/// A successful run's stdout as JSON.
-pub fn json(args: &[&str]) -> serde_json::Value {
-    let (code, out, err) = gearbox(args);
-    assert_eq!(code, 0, "{args:?}: {err}");
-    serde_json::from_str(&out).unwrap_or_else(|e| panic!("{args:?}: not JSON ({e}): {out}"))
 }

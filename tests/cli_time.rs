@@ -2,6 +2,7 @@
 //! `events` and `samples[].outputs`, on every model; bad signals and names are one-line
 //! usage errors.
 
+use crate::common::tiltrotor::{R2, R3};
 use crate::common::{assert_close, gearbox, json};
 
 #[test]
@@ -232,7 +233,7 @@ fn speeds_of_any_body_map_onto_their_block() {
     ]);
     assert_close(
         v["initial_state"][2].as_f64().unwrap(),
-        0.5 / 0.25,
+        R2 / R3,
         1e-15,
         1.0,
         "speed(gear3)",

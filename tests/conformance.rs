@@ -11,7 +11,7 @@ use gearbox::nalgebra::SVector;
 use gearbox::tube::{Table, format_results};
 use gearbox::{Dopri5Options, Method, ParamSet, Signal, SimOptions, simulate};
 
-use crate::common::{assert_close, gearbox};
+use crate::common::{assert_close, gearbox, temp_dir};
 
 fn msl_dir() -> Option<PathBuf> {
     let dir = default_msl_dir();
@@ -67,8 +67,7 @@ fn the_written_tables_pass_tube_compare_py() {
         eprintln!("note: skipped: no python3 or no tube_compare.py");
         return;
     }
-    let out = std::env::temp_dir().join(format!("gearbox-conformance-{}", std::process::id()));
-    std::fs::create_dir_all(&out).unwrap();
+    let out = temp_dir("conformance");
     for r in run_all(&dir) {
         let ours = out.join(format!("{}.csv", r.name));
         std::fs::write(&ours, r.table.as_ref().unwrap().to_csv_string()).unwrap();
@@ -359,7 +358,7 @@ fn the_conformance_command_reports_writes_and_rejects_a_missing_directory() {
     let dir = dir.to_string_lossy().into_owned();
     let (code, _, err) = gearbox(&["conformance", "--msl", &dir, "--example", "Nope"]);
     assert_eq!(code, 2, "{err}");
-    let out = std::env::temp_dir().join(format!("gearbox-conformance-cli-{}", std::process::id()));
+    let out = temp_dir("conformance-cli");
     let out_s = out.to_string_lossy().into_owned();
     let args = [
         "conformance",

@@ -1,16 +1,8 @@
 //! `gearbox report --out DIR` and `gearbox simulate --csv --svg`: the files, parsed.
 
-use std::path::PathBuf;
-use std::process::Command;
-
 use gearbox::models::tiltrotor::Params;
 
-fn tmpdir(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("gearbox-test-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
-}
+use crate::common::{path_str, succeeds, temp_dir};
 
 fn texts(doc: &roxmltree::Document) -> Vec<String> {
     doc.descendants()
@@ -35,17 +27,8 @@ fn polylines(doc: &roxmltree::Document) -> Vec<usize> {
 
 #[test]
 fn report_writes_every_figure_and_report_md() {
-    let dir = tmpdir("report");
-    let out = Command::new(env!("CARGO_BIN_EXE_gearbox"))
-        .args(["report", "--out"])
-        .arg(&dir)
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    let dir = temp_dir("figures-report");
+    succeeds(&["report", "--out", path_str(&dir)]);
     let study = gearbox::study::run(&Params::default()).unwrap();
     let n2 = study.figures.nonlinear[0].t.len();
     let n30 = study.figures.nonlinear[1].t.len();
@@ -184,20 +167,18 @@ fn report_writes_every_figure_and_report_md() {
 
 #[test]
 fn simulate_writes_csv_with_units_and_an_svg() {
-    let dir = tmpdir("simulate");
+    let dir = temp_dir("figures-simulate");
     let (csv, svg) = (dir.join("run.csv"), dir.join("run.svg"));
-    let out = Command::new(env!("CARGO_BIN_EXE_gearbox"))
-        .args(["simulate", "tiltrotor", "--torque", "2", "--csv"])
-        .arg(&csv)
-        .arg("--svg")
-        .arg(&svg)
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    succeeds(&[
+        "simulate",
+        "tiltrotor",
+        "--torque",
+        "2",
+        "--csv",
+        path_str(&csv),
+        "--svg",
+        path_str(&svg),
+    ]);
     let text = std::fs::read_to_string(&csv).unwrap();
     let mut lines = text.lines();
     let header = lines.next().unwrap();

@@ -2,7 +2,10 @@
 //! example is the one CI compiles and runs (`examples/custom_train.rs`). The `cargo`
 //! commands it shows are run by `.ci/run`.
 
-use std::process::{Command, Stdio};
+use std::process::Stdio;
+
+use crate::common::cli::command;
+use crate::common::temp_dir;
 
 const README: &str = include_str!("../README.md");
 const EXAMPLE: &str = include_str!("../examples/custom_train.rs");
@@ -27,8 +30,7 @@ fn sh_lines() -> Vec<&'static str> {
 
 #[test]
 fn every_gearbox_command_in_the_readme_runs() {
-    let dir = std::env::temp_dir().join(format!("gearbox-readme-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = temp_dir("readme");
     let lines = sh_lines();
     assert!(lines.len() >= 8, "{lines:?}");
     std::fs::create_dir_all(dir.join("docs")).unwrap();
@@ -39,7 +41,7 @@ fn every_gearbox_command_in_the_readme_runs() {
             args[0], "gearbox",
             "a README command that is not gearbox: {cmd}"
         );
-        let out = Command::new(env!("CARGO_BIN_EXE_gearbox"))
+        let out = command()
             .args(&args[1..])
             .current_dir(&dir)
             .stdout(Stdio::null())

@@ -146,7 +146,9 @@ fn corrected_dominant_pair_is_the_lightly_damped_one() {
 #[test]
 fn accurate_periods_match_the_linearisation_at_each_torque() {
     // Independent route: the late, small oscillation about the equilibrium at Tm oscillates
-    // at the damped frequency of the linearisation there.
+    // at the damped frequency of the linearisation there. `printed`: the physical periods the
+    // corrected analysis states, 0.2184 s at Tm = 2 (the dominant pair's damped period) and
+    // about 0.246 s at Tm = 30 (where the report's 0.21886 s is ode45's step-size ripple).
     let c = &study().corrected;
     for (col, tm, printed) in [(&c.tm_2, 2.0, 0.2184), (&c.tm_30, 30.0, 0.246)] {
         let params = Params::default();
@@ -167,7 +169,7 @@ fn accurate_periods_match_the_linearisation_at_each_torque() {
             printed,
             2e-3,
             printed,
-            "the period the README prints",
+            "the stated physical period",
         );
     }
     // The report's 0.21886 s at Tm = 30 is not the physical period.

@@ -1,18 +1,12 @@
 //! Bad and extreme input never panics, hangs or loses a file: a generated barrage of
 //! argument sets against the binary, and interrupted writes.
 
-use std::path::{Path, PathBuf};
-use std::process::{Command, Stdio};
+use std::path::Path;
+use std::process::Stdio;
 use std::time::{Duration, Instant};
 
-use crate::common::Rng;
-
-fn tmpdir(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("gearbox-robust-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
-}
+use crate::common::cli::command;
+use crate::common::{Rng, temp_dir};
 
 /// Bound on any single invocation (the slowest valid ones take well under a second).
 const BOUND: Duration = Duration::from_secs(20);
@@ -25,7 +19,7 @@ struct Outcome {
 
 fn run(dir: &Path, args: &[String]) -> Outcome {
     let start = Instant::now();
-    let mut child = Command::new(env!("CARGO_BIN_EXE_gearbox"))
+    let mut child = command()
         .args(args)
         .current_dir(dir)
         .stdout(Stdio::null())
@@ -232,7 +226,7 @@ fn named_cases() -> Vec<Vec<String>> {
 
 #[test]
 fn two_hundred_bad_or_extreme_argument_sets() {
-    let dir = tmpdir("fuzz");
+    let dir = temp_dir("robust-fuzz");
     let mut rng = Rng::new(2026);
     let mut cases = named_cases();
     while cases.len() < 240 {
@@ -273,9 +267,9 @@ fn two_hundred_bad_or_extreme_argument_sets() {
 
 #[test]
 fn a_failed_write_leaves_the_previous_file_intact() {
-    let dir = tmpdir("fail");
+    let dir = temp_dir("robust-fail");
     let csv = dir.join("run.csv");
-    let good = Command::new(env!("CARGO_BIN_EXE_gearbox"))
+    let good = command()
         .args(["simulate", "oscillator", "--torque", "1", "--csv"])
         .arg(&csv)
         .output()
@@ -283,7 +277,7 @@ fn a_failed_write_leaves_the_previous_file_intact() {
     assert!(good.status.success());
     let before = std::fs::read(&csv).unwrap();
     // Now a different run whose write fails halfway.
-    let bad = Command::new(env!("CARGO_BIN_EXE_gearbox"))
+    let bad = command()
         .args(["simulate", "tiltrotor", "--torque", "2", "--csv"])
         .arg(&csv)
         .env("GEARBOX_FAULT_WRITE", "fail")
@@ -309,9 +303,9 @@ fn a_failed_write_leaves_the_previous_file_intact() {
 
 #[test]
 fn a_run_killed_mid_write_leaves_the_previous_file_intact() {
-    let dir = tmpdir("kill");
+    let dir = temp_dir("robust-kill");
     let out = dir.join("report");
-    let good = Command::new(env!("CARGO_BIN_EXE_gearbox"))
+    let good = command()
         .args(["report", "--out"])
         .arg(&out)
         .stdout(Stdio::null())
@@ -322,7 +316,7 @@ fn a_run_killed_mid_write_leaves_the_previous_file_intact() {
     let before = std::fs::read(&md).unwrap();
     let fig = std::fs::read(out.join("figure4.svg")).unwrap();
     // Stall every write halfway, then kill the process while it is stalled.
-    let mut child = Command::new(env!("CARGO_BIN_EXE_gearbox"))
+    let mut child = command()
         .args(["report", "--set", "k1=2500", "--out"])
         .arg(&out)
         .env("GEARBOX_FAULT_WRITE", "stall")

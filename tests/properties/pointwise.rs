@@ -1,0 +1,118 @@
+//! Properties at one random point: the energy identity and the dual-number Jacobian
+//! against central differences.
+
+use gearbox::nalgebra::SVector;
+use gearbox::{Model, Phase, VariantVisitor, energy_residual, jacobian_x_in, natural_mode};
+use proptest::prelude::*;
+use proptest::test_runner::TestCaseError;
+
+use super::{Draw, config, draw, every_variant};
+
+/* ---------------------------------------------------------------- energy identity */
+
+struct Energy<'a>(&'a Draw);
+
+impl VariantVisitor for Energy<'_> {
+    type Output = Result<(), TestCaseError>;
+    fn visit<M: Model<N>, const N: usize>(self, m: M) -> Self::Output {
+        let (_, p) = self.0.params::<M, N>()?;
+        let x = SVector::from(self.0.state::<M, N>());
+        let u = self.0.inputs::<M, N>();
+        let (res, scale) = energy_residual(&m, &p, &x, &u);
+        prop_assert!(
+            res.abs() <= 1e-10 * scale,
+            "{}/{}: energy residual {res:e}, scale {scale:e} at x = {x}, u = {u:?}",
+            M::TRAIN,
+            M::VARIANT
+        );
+        Ok(())
+    }
+}
+
+/* ---------------------------------------------------- Jacobian vs central differences */
+
+struct CentralDifferences<'a>(&'a Draw);
+
+impl VariantVisitor for CentralDifferences<'_> {
+    type Output = Result<(), TestCaseError>;
+    /// Column `j` is differenced with the step `h_j = 1e-5·s_j` (`s_j` the state's scale).
+    /// The error of the difference is truncation `h_j²/6·|∂³f/∂x_j³|` plus rounding
+    /// `eps·|terms of f|/h_j`; both are far below `1e-7` of the row scale
+    /// `R_i = Σ_k |A_ik| s_k` (the size of the row's linear variation over the sampled box),
+    /// which is what `|A_ij − D_ij|·s_j` is compared with, except where `f` itself is far
+    /// larger than its variation (a clutch's capacity under a large input): there the
+    /// rounding bound `8·eps·|f_i|/h_j` is added.
+    ///
+    /// A switching model's natural `rhs` is not differentiable where a slip crosses zero
+    /// (a clutch sticks there); both sides are taken in the fixed mode the state suggests
+    /// ([`natural_mode`]), whose equations are smooth.
+    fn visit<M: Model<N>, const N: usize>(self, m: M) -> Self::Output {
+        let (_, p) = self.0.params::<M, N>()?;
+        let x = SVector::from(self.0.state::<M, N>());
+        let u = self.0.inputs::<M, N>();
+        let s = Draw::state_scale::<M, N>();
+        let mode = (!M::SWITCHES.is_empty()).then(|| natural_mode(&m, &p, &x.data.0[0], &u));
+        let f = |x: &SVector<f64, N>| match &mode {
+            Some(mode) => m.rhs_in(&p, &x.data.0[0], &u, mode),
+            None => m.rhs(&p, &x.data.0[0], &u),
+        };
+        let (_, a) = jacobian_x_in(&m, &p, &x, &u, mode.as_ref());
+        // A stuck element's row is the free row less its constraint force: terms that
+        // cancel, to a rounding error of eps times their scale, the row's scale sliding.
+        let sliding = mode.map(|mut mode| {
+            for i in 0..M::SWITCHES.len() {
+                if mode.phase(i) == Phase::Stuck {
+                    mode.set_phase(i, Phase::Forward);
+                }
+            }
+            jacobian_x_in(&m, &p, &x, &u, Some(&mode)).1
+        });
+        let floor = |i: usize| {
+            sliding.as_ref().map_or(0.0, |b| {
+                64.0 * f64::EPSILON * (0..N).map(|k| b[(i, k)].abs() * s[k]).sum::<f64>()
+            })
+        };
+        for j in 0..N {
+            let h = 1e-5 * s[j];
+            let (mut xp, mut xm) = (x, x);
+            xp[j] += h;
+            xm[j] -= h;
+            let fp = f(&xp);
+            let fm = f(&xm);
+            // The difference's own rounding error, where `f` is large beside its variation
+            // (a clutch capacity of an input drawn large).
+            let rounding = |i: usize| 8.0 * f64::EPSILON * fp[i].abs().max(fm[i].abs()) / h;
+            for i in 0..N {
+                let d = (fp[i] - fm[i]) / (xp[j] - xm[j]);
+                let row: f64 = (0..N).map(|k| a[(i, k)].abs() * s[k]).sum();
+                prop_assert!(
+                    (a[(i, j)] - d).abs() * s[j]
+                        <= 1e-7 * row + floor(i) + rounding(i) * s[j] + f64::MIN_POSITIVE,
+                    "{}/{}: ∂f[{}]/∂{}: dual {:e}, central difference {:e} (row scale {:e})",
+                    M::TRAIN,
+                    M::VARIANT,
+                    M::STATES[i],
+                    M::STATES[j],
+                    a[(i, j)],
+                    d,
+                    row
+                );
+            }
+        }
+        Ok(())
+    }
+}
+
+proptest! {
+    #![proptest_config(config())]
+
+    #[test]
+    fn energy_identity_holds(d in draw()) {
+        every_variant(|| Energy(&d))?;
+    }
+
+    #[test]
+    fn dual_jacobian_equals_central_differences(d in draw()) {
+        every_variant(|| CentralDifferences(&d))?;
+    }
+}

@@ -6,7 +6,7 @@ use std::path::Path;
 use gearbox::nalgebra::Complex;
 
 use crate::common::tiltrotor::{equilibrium, twist_den, twist_tf};
-use crate::common::{fails, gearbox, num, nums, path_str, quiet_json, temp_dir};
+use crate::common::{fails, gearbox, num, nums, path_str, quiet_json, svg, temp_dir};
 
 /// |G(jω)| of the twist channel linearised at Tm = 1.
 fn twist_mag(w: f64) -> f64 {
@@ -133,11 +133,7 @@ fn bode_grid_options_text_and_svg() {
     // marked with its label.
     let text = std::fs::read_to_string(&svg).unwrap();
     let doc = roxmltree::Document::parse(&text).expect("well-formed SVG");
-    let texts: Vec<String> = doc
-        .descendants()
-        .filter(|n| n.has_tag_name("text"))
-        .map(|n| n.text().unwrap_or("").trim().to_string())
-        .collect();
+    let texts = svg::texts(&doc);
     assert!(
         texts
             .iter()
@@ -153,10 +149,9 @@ fn bode_grid_options_text_and_svg() {
         texts.contains(&label),
         "no peak label {label:?} in {texts:?}"
     );
-    let lines = doc
-        .descendants()
-        .filter(|n| n.has_tag_name("polyline"))
-        .filter(|n| n.attribute("points").unwrap().split_whitespace().count() == 50)
+    let lines = svg::polylines(&doc)
+        .iter()
+        .filter(|p| p.1.len() == 50)
         .count();
     assert_eq!(lines, 2);
     // Text output: the peak in the summary.

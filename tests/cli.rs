@@ -1,5 +1,6 @@
 //! The `gearbox` binary, driven as a user would.
 
+use crate::common::tiltrotor::K1;
 use crate::common::{gearbox, json};
 
 #[test]
@@ -38,7 +39,7 @@ fn models_json_lists_every_model_with_variants_states_and_params() {
         ]
     );
     let k1 = &tilt["params"][3];
-    assert_eq!(k1["default"], 1000.0);
+    assert_eq!(k1["default"], K1);
     assert_eq!(k1["unit"], "N·m/rad");
 }
 

@@ -2,25 +2,14 @@
 
 use gearbox::models::tiltrotor::Params;
 
+use crate::common::svg::{self, texts};
 use crate::common::{path_str, succeeds, temp_dir};
-
-fn texts(doc: &roxmltree::Document) -> Vec<String> {
-    doc.descendants()
-        .filter(|n| n.is_element() && n.has_tag_name("text"))
-        .map(|n| n.descendants().filter_map(|t| t.text()).collect::<String>())
-        .collect()
-}
 
 /// Vertex counts of the data polylines (legend samples and frame pieces have 2 points).
 fn polylines(doc: &roxmltree::Document) -> Vec<usize> {
-    doc.descendants()
-        .filter(|n| n.has_tag_name("polyline"))
-        .map(|n| {
-            n.attribute("points")
-                .unwrap_or("")
-                .split_whitespace()
-                .count()
-        })
+    svg::polylines(doc)
+        .iter()
+        .map(|p| p.1.len())
         .filter(|&k| k > 2)
         .collect()
 }

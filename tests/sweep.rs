@@ -4,7 +4,7 @@
 use std::path::Path;
 
 use crate::common::tiltrotor::{K1, M_EFF, R2, R3, equilibrium, rigid_undamped};
-use crate::common::{fails, gearbox, num, nums, path_str, quiet_json, temp_dir};
+use crate::common::{fails, gearbox, num, nums, path_str, quiet_json, svg, temp_dir};
 
 const K_MESH_SWEEP: [&str; 15] = [
     "sweep",
@@ -168,11 +168,7 @@ fn sweep_csv_and_svg() {
     // ωn dashed.
     let text = std::fs::read_to_string(&svg_path).unwrap();
     let doc = roxmltree::Document::parse(&text).expect("well-formed SVG");
-    let texts: Vec<String> = doc
-        .descendants()
-        .filter(|n| n.has_tag_name("text"))
-        .map(|n| n.text().unwrap_or("").trim().to_string())
-        .collect();
+    let texts = svg::texts(&doc);
     for want in [
         "k_mesh (N/m)",
         "Natural frequency (rad/s)",
@@ -187,22 +183,7 @@ fn sweep_csv_and_svg() {
             .iter()
             .any(|t| t.contains("tiltrotor") && t.contains("compliant"))
     );
-    let polylines: Vec<(bool, Vec<(f64, f64)>)> = doc
-        .descendants()
-        .filter(|n| n.has_tag_name("polyline"))
-        .map(|n| {
-            let pts = n
-                .attribute("points")
-                .unwrap()
-                .split_whitespace()
-                .map(|p| {
-                    let (x, y) = p.split_once(',').unwrap();
-                    (x.parse().unwrap(), y.parse().unwrap())
-                })
-                .collect();
-            (n.attribute("stroke-dasharray").is_some(), pts)
-        })
-        .collect();
+    let polylines = svg::polylines(&doc);
     let solid: Vec<&Vec<(f64, f64)>> = polylines
         .iter()
         .filter(|p| !p.0 && p.1.len() == 41)

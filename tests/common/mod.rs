@@ -1,8 +1,10 @@
 //! Shared test helpers: a small deterministic random generator and comparisons, the
-//! harness that runs the built `gearbox` binary ([`cli`], its functions re-exported here)
-//! and the hand-written tiltrotor of the report ([`tiltrotor`]).
+//! harness that runs the built `gearbox` binary ([`cli`], its functions re-exported here),
+//! a reader of the figures it writes ([`svg`]) and the hand-written tiltrotor of the report
+//! ([`tiltrotor`]).
 
 pub mod cli;
+pub mod svg;
 pub mod tiltrotor;
 
 pub use cli::{fails, gearbox, json, num, nums, path_str, quiet_json, succeeds, temp_dir};

@@ -187,42 +187,19 @@ pub fn compliant_jacobian(p: &P, x: [f64; 5]) -> [[f64; 5]; 5] {
 }
 
 /// Slipping mesh, derived by hand: the contact transmits F = c_mesh·(R2Ω2 − R3Ω3) only,
-/// no spring, so no deflection state. States x = [Ω1, Ω2, Ω3, q = θ1 − θ2].
+/// no spring, so no deflection state. States x = [Ω1, Ω2, Ω3, q = θ1 − θ2]: the compliant
+/// mesh's equations for them with k_mesh = 0 (δ then enters nowhere).
 pub fn slip_rhs(p: &P, x: [f64; 4], tm: f64) -> ([f64; 4], [f64; 4]) {
-    let f = p.c_mesh * (p.r2 * x[1] - p.r3 * x[2]);
-    let fs = (p.c_mesh * p.r2 * x[1]).abs() + (p.c_mesh * p.r3 * x[2]).abs();
-    let t_nld = p.t_nld(x[2]);
-    let ts = (p.c3 * x[2]).abs() + (p.beta * x[2].powi(3)).abs();
-    (
-        [
-            (tm - p.k1 * x[3] - p.b1 * x[0]) / p.j1,
-            (p.k1 * x[3] - p.r2 * f) / p.j2,
-            (p.r3 * f - t_nld) / p.j3,
-            x[0] - x[1],
-        ],
-        [
-            (tm.abs() + (p.k1 * x[3]).abs() + (p.b1 * x[0]).abs()) / p.j1,
-            ((p.k1 * x[3]).abs() + p.r2 * fs) / p.j2,
-            (p.r3 * fs + ts) / p.j3,
-            x[0].abs() + x[1].abs(),
-        ],
-    )
+    let no_spring = P { k_mesh: 0.0, ..*p };
+    let (f, s) = compliant_rhs(&no_spring, [x[0], x[1], x[2], x[3], 0.0], tm);
+    ([f[0], f[1], f[2], f[3]], [s[0], s[1], s[2], s[3]])
 }
 
-/// ∂f/∂x of the slipping variant, by hand (of [`slip_rhs`]).
+/// ∂f/∂x of the slipping variant, by hand (of [`slip_rhs`]): the compliant mesh's Jacobian
+/// without δ's row and column, which alone hold k_mesh.
 pub fn slip_jacobian(p: &P, x: [f64; 4]) -> [[f64; 4]; 4] {
-    let (r2, r3, cm) = (p.r2, p.r3, p.c_mesh);
-    [
-        [-p.b1 / p.j1, 0.0, 0.0, -p.k1 / p.j1],
-        [0.0, -r2 * cm * r2 / p.j2, r2 * cm * r3 / p.j2, p.k1 / p.j2],
-        [
-            0.0,
-            r3 * cm * r2 / p.j3,
-            (-r3 * cm * r3 - p.c3 - 3.0 * p.beta * x[2] * x[2]) / p.j3,
-            0.0,
-        ],
-        [1.0, -1.0, 0.0, 0.0],
-    ]
+    let a = compliant_jacobian(p, [x[0], x[1], x[2], x[3], 0.0]);
+    core::array::from_fn(|i| core::array::from_fn(|j| a[i][j]))
 }
 
 /// The mesh's effective mass 1/(R2²/J2 + R3²/J3): the inertia the contact's line of action

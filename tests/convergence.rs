@@ -2,6 +2,7 @@
 //! (O(1/k_mesh), damping ratio held) or the slip damping grows (O(1/c_mesh)); and the stiff
 //! solver handles the stiff compliant case that explicit solvers crawl through.
 
+use crate::common::tiltrotor::{P, effective_mesh_mass};
 use gearbox::models::tiltrotor::{Compliant, Params, Rigid, Slip};
 use gearbox::nalgebra::SVector;
 use gearbox::{Dopri5Options, Model, ParamSet, Plant, RodasOptions, dopri5, jacobian_x, rodas};
@@ -31,7 +32,7 @@ fn rigid_twist() -> Vec<f64> {
 
 /// The mesh damping that keeps the mesh mode at 5 % of critical.
 fn c_for(k: f64, p: &Params) -> f64 {
-    let m_eff = 1.0 / (p.r2 * p.r2 / p.j2 + p.r3 * p.r3 / p.j3);
+    let m_eff = effective_mesh_mass(&P::from(&p.values()));
     0.1 * (k * m_eff).sqrt()
 }
 
@@ -128,7 +129,7 @@ fn compliant_eigenvalues_tend_to_rigid_ones_and_the_mesh_mode_to_sqrt_k_over_m_e
                 "slow eigenvalue {s} vs rigid {r} at k = {k}"
             );
         }
-        let m_eff = 1.0 / (p.r2 * p.r2 / p.j2 + p.r3 * p.r3 / p.j3);
+        let m_eff = effective_mesh_mass(&P::from(&p.values()));
         let wn = ev[4].norm();
         assert!(
             (wn / (k / m_eff).sqrt() - 1.0).abs() < 0.01,

@@ -3,7 +3,9 @@
 //! derivation, switches the mesh to compliant, and simulates, linearises, takes the Bode
 //! plot and sweeps a parameter.
 //!
-//! `cargo run --example custom_train` (run by CI).
+//! `cargo run --example custom_train` (run by CI). Given arguments, the program is the
+//! `gearbox` command for its own train instead (`gearbox::cli::main` over its catalog):
+//! `cargo run --example custom_train -- simulate drive --variant compliant --solver stiff`.
 
 use gearbox::nalgebra::SVector;
 use gearbox::{
@@ -55,7 +57,15 @@ gear_train! {
     }
 }
 
-fn main() {
+gearbox::catalog! {
+    /// The trains of this program, for the command line.
+    pub struct Trains { drive }
+}
+
+fn main() -> std::process::ExitCode {
+    if std::env::args().len() > 1 {
+        return gearbox::cli::main(Trains);
+    }
     let params = drive::Params::default();
     params.validate().expect("defaults are valid");
     let p = params.values();
@@ -162,4 +172,5 @@ fn main() {
         let w = modes.modes.iter().map(|m| m.omega).fold(0.0, f64::max);
         println!("k_s = {k_s:>6}: shaft mode {w:.3} rad/s");
     }
+    std::process::ExitCode::SUCCESS
 }

@@ -102,7 +102,9 @@ pub use equilibrium::{Equilibrium, EquilibriumOptions, equilibrium, newton};
 pub use error::AnalysisError;
 pub use frequency_response::{FrequencyResponse, dc_gains, pole_grid};
 pub use linear_step::{StepResponse, matlab_step_grid, report_step, step_response, zoh};
-pub use linearize::{StateSpace, linearize, linearize_at_equilibrium, linearize_outputs};
+pub use linearize::{
+    StateSpace, default_output, linearize, linearize_at_equilibrium, linearize_outputs,
+};
 pub use linearize_mode::{
     ModeLinearization, consistent_equilibrium, describe as describe_mode, equilibrium_in_mode,
     linearize_mode, linearize_mode_outputs,

@@ -264,6 +264,14 @@ pub fn linearize_outputs<M: Model<N>, const N: usize>(
     )
 }
 
+/// The output an analysis shows when none is named: `twist` where declared (the report's
+/// channel), else the model's first; `None` for a model without outputs.
+pub fn default_output<M: Model<N>, const N: usize>(model: &M) -> Option<usize> {
+    model
+        .output_index("twist")
+        .or(if M::OUTPUTS.is_empty() { None } else { Some(0) })
+}
+
 /// The indices of the named outputs; an unknown name, or no name at all, is an error.
 pub(crate) fn output_indices<M: Model<N>, const N: usize>(
     model: &M,

@@ -1,23 +1,32 @@
-//! `gearbox bode MODEL --at TM_EQ`: the frequency response of one channel about an operating
-//! point.
+//! `gearbox bode MODEL --at TM_EQ`: the frequency response about an operating point.
 //!
 //! The equilibrium is solved at the operating torque (first input = `--at`, other inputs
-//! from `--input`, default 0), the model is linearised there with the chosen output
-//! (`--output`, default `twist` where declared, else the model's first), and the transfer
-//! function of the channel *first input → output* is evaluated on a logarithmic grid:
-//! magnitude in dB, phase in degrees (unwrapped), and the resonance peaks (interior maxima of
-//! |G(jω)|, refined to the root of the slope; see `gearbox_core::bode`).
+//! from `--input`, default 0), the model is linearised there with the chosen outputs
+//! (`--output a,b`, default `twist` where declared, else the model's first), and
+//! `G(jω) = C (jωI − A)⁻¹ B` is evaluated from the state space on a logarithmic grid
+//! ([`gearbox::FrequencyResponse`]: one Hessenberg reduction, an `O(n²)` solve per
+//! frequency), so a model of hundreds of states works: magnitude in dB, phase in degrees
+//! (unwrapped), and the resonance peaks (interior maxima of |G(jω)|, refined to the root of
+//! the slope). The primary channel is `--channel-input` (default the first input) → the
+//! first output; `--all-channels` adds every input–output pair.
 //!
 //! **Grid.** `--points` frequencies (default 400), logarithmically spaced from `--from` to
-//! `--to` inclusive (rad/s). Without `--from`/`--to` the range is that of `auto_grid`: whole
-//! decades from one decade below the smallest non-zero pole or zero magnitude to one decade
-//! above the largest (0.1–1000 rad/s for the rigid tiltrotor, 0.1–10⁵ rad/s for the compliant
-//! one, whose mesh mode is near 6000 rad/s); an end not given is taken from that range.
+//! `--to` inclusive (rad/s). Without `--from`/`--to` the range is whole decades from one
+//! decade below the smallest non-zero pole or zero magnitude to one decade above the largest
+//! (0.1–1000 rad/s for the rigid tiltrotor, 0.1–10⁵ rad/s for the compliant one, whose mesh
+//! mode is near 6000 rad/s); the zeros count where the transfer function is computed, the
+//! poles alone otherwise; an end not given is taken from that range.
+//!
+//! **Transfer function.** The polynomial `tf{num, den}` of the primary channel is computed
+//! for models of at most [`TF_MAX_STATES`] states, or when `--tf` asks (it is `null`, with
+//! `tf_error` saying why, where its coefficients are not representable).
 //!
 //! **Output.** Text: the operating point, the grid, the DC gain, the peaks and a short table.
 //! `--json`: `model, variant, input, output, at, equilibrium{x, iterations, residual},
 //! tf{num, den}, dc_gain, grid{from, to, points, auto}, w, mag_db, phase_deg,
-//! peaks[]{w, mag, mag_db}` (a magnitude of −∞ dB, where G(jω) = 0 exactly, is `null`).
+//! peaks[]{w, mag, mag_db}` for the primary channel, and `channels[]{input, output,
+//! dc_gain, mag_db, phase_deg, peaks}` for every channel shown (a magnitude of −∞ dB, where
+//! G(jω) = 0 exactly, is `null`).
 //! `--svg FILE` writes the Bode chart (title with model, variant, output and operating point;
 //! peaks marked) atomically.
 //!
@@ -36,14 +45,16 @@ use super::{CliError, print_json};
 use gearbox::Catalog;
 use gearbox::plot::{BODE_CHART_SIZE, bode_chart};
 use gearbox::{
-    EquilibriumOptions, Model, StateSpace, TransferFunction, VariantVisitor, auto_grid, bode,
-    equilibrium, linearize, log_grid,
+    Bode, EquilibriumOptions, FrequencyResponse, Model, StateSpace, TransferFunction,
+    VariantVisitor, auto_grid, dc_gains, equilibrium, linearize_outputs, log_grid, pole_grid,
 };
 
 /// Default number of grid frequencies.
 const DEFAULT_POINTS: usize = 400;
 /// Largest grid accepted.
 const MAX_POINTS: usize = 1_000_000;
+/// Largest model whose transfer function is computed without `--tf`.
+pub const TF_MAX_STATES: usize = 16;
 
 #[derive(clap::Args, Debug)]
 #[command(
@@ -59,9 +70,20 @@ pub struct Args {
     /// Operating torque on the first input (N·m).
     #[arg(long, allow_hyphen_values = true)]
     pub at: f64,
-    /// Output (default `twist` where declared, else the model's first).
+    /// Outputs, `a,b` or repeated (default `twist` where declared, else the model's first);
+    /// the first is the primary channel's.
+    #[arg(long, value_name = "NAME[,NAME…]")]
+    pub output: Vec<String>,
+    /// The input of the primary channel (default the model's first).
+    #[arg(long, value_name = "NAME")]
+    pub channel_input: Option<String>,
+    /// Every input–output pair (of the outputs given, or all declared outputs when none is).
     #[arg(long)]
-    pub output: Option<String>,
+    pub all_channels: bool,
+    /// Compute the primary channel's transfer function also for a model of more than 16
+    /// states.
+    #[arg(long)]
+    pub tf: bool,
     /// Lowest frequency, rad/s (default: the decade below the smallest non-zero pole or zero
     /// magnitude, one decade further down).
     #[arg(long, allow_hyphen_values = true)]
@@ -151,13 +173,13 @@ impl VariantVisitor for Visit<'_> {
         let n = check_args(a)?;
         let params = common::params::<M, N>(&a.model)?;
         let u = common::inputs::<M, N>(&a.model, a.at, "--at")?;
-        let out = common::output(&m, a.output.as_deref())?;
-        if M::INPUTS.is_empty() {
-            return Err(CliError::Usage(format!(
-                "model `{}` has no input",
-                M::TRAIN
-            )));
-        }
+        let outs = if a.all_channels && a.output.is_empty() {
+            (0..M::OUTPUTS.len()).collect()
+        } else {
+            common::outputs::<M, N>(&m, &a.output)?
+        };
+        let out = outs[0];
+        let inp = common::channel_input::<M, N>(a.channel_input.as_deref())?;
         if let Some(p) = &a.svg {
             check_writable("--svg", p)?;
         }
@@ -165,17 +187,38 @@ impl VariantVisitor for Visit<'_> {
             CliError::Failed(format!("{} / {}: {e}", M::TRAIN, M::VARIANT))
         };
         let eq = equilibrium(&m, &params, &u, &EquilibriumOptions::default()).map_err(failed)?;
-        let ss = linearize(&m, &params, &eq.x, &u, M::OUTPUTS[out]).map_err(failed)?;
-        let siso = StateSpace::new(
-            ss.a.clone(),
-            ss.b.columns(0, 1).into_owned(),
-            ss.c.clone(),
-            ss.d.columns(0, 1).into_owned(),
-        )
-        .map_err(failed)?;
-        let tf = TransferFunction::from_state_space(&siso).map_err(failed)?;
-
-        let auto = auto_grid(&tf, 2).map_err(failed)?;
+        let names: Vec<&str> = outs.iter().map(|&i| M::OUTPUTS[i]).collect();
+        let ss = linearize_outputs(&m, &params, &eq.x, &u, &names).map_err(failed)?;
+        let poles = ss.poles().map_err(failed)?;
+        let fr = FrequencyResponse::new(&ss)
+            .map_err(failed)?
+            .with_poles(&poles);
+        let gains = dc_gains(&ss).map_err(failed)?;
+        // The primary channel's transfer function, where asked and representable.
+        let (tf, tf_error) = if N <= TF_MAX_STATES || a.tf {
+            let siso = StateSpace::new(
+                ss.a.clone(),
+                ss.b.columns(inp, 1).into_owned(),
+                ss.c.rows(0, 1).into_owned(),
+                ss.d.view((0, inp), (1, 1)).into_owned(),
+            )
+            .map_err(failed)?;
+            match TransferFunction::from_state_space(&siso) {
+                Ok(tf) => (Some(tf), None),
+                Err(e) => (None, Some(e.to_string())),
+            }
+        } else {
+            (
+                None,
+                Some(format!(
+                    "not computed for {N} states (more than {TF_MAX_STATES}; --tf asks)"
+                )),
+            )
+        };
+        let (auto, grid_source) = match tf.as_ref().map(|tf| auto_grid(tf, 2)) {
+            Some(Ok(g)) => (g, "from the poles and zeros"),
+            _ => (pole_grid(&poles, 2).map_err(failed)?, "from the poles"),
+        };
         let lo = a.from.unwrap_or(auto[0]);
         let hi = a.to.unwrap_or(auto[1]);
         if lo >= hi {
@@ -191,9 +234,31 @@ impl VariantVisitor for Visit<'_> {
             )));
         }
         let w = log_grid(lo, hi, n).map_err(|e| CliError::Usage(e.to_string()))?;
-        let b = bode(&tf, &w).map_err(failed)?;
+        let b = fr.bode(0, inp, &w).map_err(failed)?;
         let is_auto = a.from.is_none() && a.to.is_none();
-        let (input, output) = (M::INPUTS[0], M::OUTPUTS[out]);
+        let (input, output) = (M::INPUTS[inp], M::OUTPUTS[out]);
+        // Every channel shown: the primary first, then (with --all-channels) the others.
+        let mut pairs: Vec<(usize, usize)> = vec![(0, inp)];
+        if a.all_channels {
+            for r in 0..outs.len() {
+                for j in 0..M::INPUTS.len() {
+                    if (r, j) != (0, inp) {
+                        pairs.push((r, j));
+                    }
+                }
+            }
+        } else {
+            pairs.extend((1..outs.len()).map(|r| (r, inp)));
+        }
+        let mut channels: Vec<(usize, usize, Bode)> = Vec::with_capacity(pairs.len());
+        for (r, j) in pairs {
+            let bj = if (r, j) == (0, inp) {
+                b.clone()
+            } else {
+                fr.bode(r, j, &w).map_err(failed)?
+            };
+            channels.push((r, j, bj));
+        }
 
         if let Some(path) = &a.svg {
             let title = format!(
@@ -216,14 +281,22 @@ impl VariantVisitor for Visit<'_> {
                 "at": a.at, "u": u,
                 "state_names": M::STATES.as_slice(),
                 "equilibrium": {"x": eq.x.as_slice(), "iterations": eq.iterations, "residual": eq.residual},
-                "tf": {"num": tf.num().coeffs(), "den": tf.den().coeffs()},
-                "dc_gain": num(tf.dc_gain()),
+                "tf": tf.as_ref().map(|tf| json!({"num": tf.num().coeffs(), "den": tf.den().coeffs()})),
+                "tf_error": tf_error,
+                "dc_gain": num(gains[(0, inp)]),
                 "grid": {"from": lo, "to": hi, "points": n, "auto": is_auto},
                 "w": b.w,
                 "mag_db": b.mag_db.iter().map(|&v| num(v)).collect::<Vec<_>>(),
                 "phase_deg": b.phase_deg.iter().map(|&v| num(v)).collect::<Vec<_>>(),
                 "peaks": b.peaks.iter().map(|p| json!({"w": p.w, "mag": p.mag, "mag_db": num(p.mag_db)})).collect::<Vec<_>>(),
                 "svg": a.svg.as_ref().map(|p| p.display().to_string()),
+                "channels": channels.iter().map(|(r, j, bj)| json!({
+                    "input": M::INPUTS[*j], "output": M::OUTPUTS[outs[*r]],
+                    "dc_gain": num(gains[(*r, *j)]),
+                    "mag_db": bj.mag_db.iter().map(|&v| num(v)).collect::<Vec<_>>(),
+                    "phase_deg": bj.phase_deg.iter().map(|&v| num(v)).collect::<Vec<_>>(),
+                    "peaks": bj.peaks.iter().map(|p| json!({"w": p.w, "mag": p.mag, "mag_db": num(p.mag_db)})).collect::<Vec<_>>(),
+                })).collect::<Vec<_>>(),
             }));
         }
 
@@ -239,12 +312,12 @@ impl VariantVisitor for Visit<'_> {
             short(lo),
             short(hi),
             if is_auto {
-                ", from the poles and zeros"
+                format!(", {grid_source}")
             } else {
-                ""
+                String::new()
             }
         );
-        let dc = tf.dc_gain();
+        let dc = gains[(0, inp)];
         outln!("  DC gain {dc:.6e} ({:.2} dB)", 20.0 * dc.abs().log10());
         if b.peaks.is_empty() {
             outln!("  no resonance peak in the range");
@@ -275,6 +348,23 @@ impl VariantVisitor for Visit<'_> {
                 b.w[i],
                 b.mag_db[i],
                 b.phase_deg[i]
+            );
+        }
+        for (r, j, bj) in channels.iter().skip(1) {
+            let g = gains[(*r, *j)];
+            outln!(
+                "  {} / {}: DC gain {g:.6e}; peaks {}",
+                M::OUTPUTS[outs[*r]],
+                M::INPUTS[*j],
+                if bj.peaks.is_empty() {
+                    "none".to_string()
+                } else {
+                    bj.peaks
+                        .iter()
+                        .map(|p| format!("{:.4} rad/s ({:.2} dB)", p.w, p.mag_db))
+                        .collect::<Vec<_>>()
+                        .join(", ")
+                }
             );
         }
         if let Some(p) = &a.svg {

@@ -151,10 +151,51 @@ pub fn output<M: Model<N>, const N: usize>(m: &M, name: Option<&str>) -> Result<
                 M::OUTPUTS.join(", ")
             ))
         }),
-        None => m
-            .output_index("twist")
-            .or(if M::OUTPUTS.is_empty() { None } else { Some(0) })
+        None => gearbox::default_output(m)
             .ok_or_else(|| CliError::Usage(format!("model `{}` declares no output", M::TRAIN))),
+    }
+}
+
+/// The outputs of a comma-separated and repeatable `--output a,b`: their indices in order,
+/// duplicates dropped; none given is the default output alone (see [`output`]).
+pub fn outputs<M: Model<N>, const N: usize>(
+    m: &M,
+    given: &[String],
+) -> Result<Vec<usize>, CliError> {
+    let mut out = Vec::new();
+    for name in given.iter().flat_map(|g| g.split(',')).map(str::trim) {
+        if name.is_empty() {
+            continue;
+        }
+        let i = output::<M, N>(m, Some(name))?;
+        if !out.contains(&i) {
+            out.push(i);
+        }
+    }
+    if out.is_empty() {
+        out.push(output::<M, N>(m, None)?);
+    }
+    Ok(out)
+}
+
+/// The index of the input named by `--channel-input` (default the first input).
+pub fn channel_input<M: Model<N>, const N: usize>(name: Option<&str>) -> Result<usize, CliError> {
+    if M::INPUTS.is_empty() {
+        return Err(CliError::Usage(format!(
+            "model `{}` has no input",
+            M::TRAIN
+        )));
+    }
+    match name {
+        None => Ok(0),
+        Some(n) => M::INPUTS.iter().position(|i| *i == n).ok_or_else(|| {
+            CliError::Usage(format!(
+                "--channel-input: model `{}` has no input `{n}`{} (inputs: {})",
+                M::TRAIN,
+                gearbox::catalog::hint(n, M::INPUTS),
+                M::INPUTS.join(", ")
+            ))
+        }),
     }
 }
 

@@ -1,17 +1,30 @@
-//! `gearbox linearize MODEL --at TM_EQ`: equilibrium, A B C D, transfer function, poles,
-//! zeros, damping, the dominant pole and the undamped modes.
+//! `gearbox linearize MODEL --at TM_EQ`: equilibrium, A B C D over several outputs, the DC
+//! gain of every channel, the transfer function of the primary channel (small models, or
+//! `--tf`), poles, zeros, damping, the dominant pole and the undamped modes; a large model's
+//! text is a summary (`--all` for everything; the JSON is always complete).
 
 use serde_json::json;
 
+use super::bode::TF_MAX_STATES;
 use super::common::{self, ModelArgs};
 use super::{CliError, print_json};
 use gearbox::Catalog;
 use gearbox::{
-    EquilibriumOptions, Model, Normalization, TransferFunction, VariantVisitor, damp, dominant,
-    equilibrium, linearize, undamped_modes,
+    EquilibriumOptions, Model, Normalization, StateSpace, TransferFunction, VariantVisitor, damp,
+    dc_gains, dominant, equilibrium, linearize_outputs, undamped_modes,
 };
 
+/// Models of more states than this get a summary as text (`--all` prints everything).
+const SUMMARY_ABOVE_STATES: usize = 12;
+/// Poles and modes listed in a summary.
+const SUMMARY_ROWS: usize = 10;
+
 #[derive(clap::Args, Debug)]
+#[command(
+    after_help = "JSON is always complete: A, B, C, D with C and D over every output (the primary \
+first), the DC gain of every channel, the poles, the modes. Text shows the primary channel, and for a \
+model of more than 12 states a summary (the lowest poles and modes) unless --all."
+)]
 pub struct Args {
     #[command(flatten)]
     pub model: ModelArgs,
@@ -19,9 +32,17 @@ pub struct Args {
     /// `--input NAME=VALUE`.
     #[arg(long, allow_hyphen_values = true)]
     pub at: Option<f64>,
-    /// Output (default `twist` where declared, else the model's first).
+    /// Outputs, `a,b` or repeated (default: `twist` where declared, else the model's first,
+    /// and in the JSON every declared output after it); the first is the primary channel's.
+    #[arg(long, value_name = "NAME[,NAME…]")]
+    pub output: Vec<String>,
+    /// Print everything as text, also for a large model.
     #[arg(long)]
-    pub output: Option<String>,
+    pub all: bool,
+    /// Compute the primary channel's transfer function also for a model of more than 16
+    /// states.
+    #[arg(long)]
+    pub tf: bool,
     /// Machine-readable output.
     #[arg(long)]
     pub json: bool,
@@ -41,7 +62,15 @@ impl VariantVisitor for Visit<'_> {
         let a = self.0;
         let params = common::params::<M, N>(&a.model)?;
         let u = common::operating_point::<M, N>(&a.model, a.at, "--at")?;
-        let out = common::output(&m, a.output.as_deref())?;
+        let mut outs = common::outputs::<M, N>(&m, &a.output)?;
+        let shown = outs.len();
+        if a.output.is_empty() {
+            // JSON gets every declared output, the primary first.
+            let primary = outs[0];
+            outs.extend((0..M::OUTPUTS.len()).filter(|i| *i != primary));
+        }
+        let out = outs[0];
+        let names: Vec<&str> = outs.iter().map(|&i| M::OUTPUTS[i]).collect();
         let failed = |e: gearbox::AnalysisError| {
             CliError::Failed(format!("{} / {}: {e}", M::TRAIN, M::VARIANT))
         };
@@ -50,13 +79,13 @@ impl VariantVisitor for Visit<'_> {
         let (eq, ss, mode, kept) = if M::SWITCHES.is_empty() {
             let eq =
                 equilibrium(&m, &params, &u, &EquilibriumOptions::default()).map_err(failed)?;
-            let ss = linearize(&m, &params, &eq.x, &u, M::OUTPUTS[out]).map_err(failed)?;
+            let ss = linearize_outputs(&m, &params, &eq.x, &u, &names).map_err(failed)?;
             (eq, ss, None, (0..N).collect::<Vec<usize>>())
         } else {
             let (eq, mode) =
                 gearbox::consistent_equilibrium(&m, &params, &u, &EquilibriumOptions::default())
                     .map_err(failed)?;
-            let lin = gearbox::linearize_mode(&m, &params, &eq.x, &u, M::OUTPUTS[out], &mode)
+            let lin = gearbox::linearize_mode_outputs(&m, &params, &eq.x, &u, &names, &mode)
                 .map_err(failed)?;
             (
                 eq,
@@ -66,48 +95,63 @@ impl VariantVisitor for Visit<'_> {
             )
         };
         let kept_names: Vec<&str> = kept.iter().map(|&i| M::STATES[i]).collect();
-        let ss1 = ss.with_output(ss.c.clone(), ss.d.clone()).map_err(failed)?;
-        let ss1 = if ss1.n_inputs() > 1 {
-            gearbox::StateSpace::new(
-                ss.a.clone(),
-                ss.b.columns(0, 1).into_owned(),
-                ss.c.clone(),
-                ss.d.columns(0, 1).into_owned(),
-            )
-            .map_err(failed)?
+        let n = ss.n_states();
+        // The primary channel (first input → first output) as a transfer function, where
+        // asked and representable: for a model of a hundred states the coefficients
+        // overflow, and the poles, DC gains and frequency responses come from the state
+        // space anyway.
+        let tf = if N <= TF_MAX_STATES || a.tf {
+            if ss.n_inputs() == 0 {
+                Err("the model has no input".to_string())
+            } else {
+                StateSpace::new(
+                    ss.a.clone(),
+                    ss.b.columns(0, 1).into_owned(),
+                    ss.c.rows(0, 1).into_owned(),
+                    ss.d.view((0, 0), (1, 1)).into_owned(),
+                )
+                .and_then(|siso| TransferFunction::from_state_space(&siso))
+                .map_err(|e| e.to_string())
+            }
         } else {
-            ss1
+            Err(format!(
+                "not computed for {N} states (more than {TF_MAX_STATES}; --tf asks)"
+            ))
         };
-        let tf = TransferFunction::from_state_space(&ss1).map_err(failed)?;
-        // The zeros are roots of the numerator polynomial: for a model of a hundred states
-        // its coefficients overflow, so a failure there is reported, not fatal (the poles
-        // are eigenvalues of A and stay exact).
-        let (zeros, zeros_error) = match tf.zeros() {
-            Ok(z) => (z, None),
-            Err(e) => (Vec::new(), Some(e.to_string())),
+        // The zeros are roots of the numerator polynomial; a failure there is reported, not
+        // fatal.
+        let (zeros, zeros_error) = match tf.as_ref().map(|tf| tf.zeros()) {
+            Ok(Ok(z)) => (z, None),
+            Ok(Err(e)) => (Vec::new(), Some(e.to_string())),
+            Err(e) => (Vec::new(), Some(e.clone())),
         };
-        // For a large model the polynomial route overflows; D − C·A⁻¹·B is then the DC gain.
-        let dc_gain = match tf.dc_gain() {
-            g if g.is_nan() => ss1.dc_gain().map_or(f64::NAN, |m| m[(0, 0)]),
-            g => g,
+        let gains = dc_gains(&ss).map_err(failed)?;
+        let dc_gain = if gains.ncols() > 0 {
+            gains[(0, 0)]
+        } else {
+            f64::NAN
         };
-        let poles = damp(tf.poles());
-        let dom = dominant(tf.poles());
+        let pole_list = ss.poles().map_err(failed)?;
+        let poles = damp(&pole_list);
+        let dom = dominant(&pole_list);
         let p = gearbox::ParamSet::values(&params);
         let modal = undamped_modes(&m.structure(&p), Normalization::MaxAbs).ok();
         let pj = |d: &gearbox::PoleDamping| json!({"re": d.pole.re, "im": d.pole.im, "wn": d.wn, "zeta": d.zeta});
         if a.json {
             return print_json(&json!({
-                "model": M::TRAIN, "variant": M::VARIANT, "output": M::OUTPUTS[out], "inputs": M::INPUTS, "state_names": M::STATES.as_slice(),
+                "model": M::TRAIN, "variant": M::VARIANT, "output": M::OUTPUTS[out], "outputs": names,
+                "inputs": M::INPUTS, "state_names": M::STATES.as_slice(),
                 "mode": mode, "linear_states": kept_names,
                 "equilibrium": {"x": eq.x.as_slice(), "u": u, "iterations": eq.iterations, "residual": eq.residual},
                 "a": rows(&ss.a), "b": rows(&ss.b), "c": rows(&ss.c), "d": rows(&ss.d),
-                "tf": {"num": tf.num().coeffs(), "den": tf.den().coeffs()},
+                "tf": tf.as_ref().ok().map(|tf| json!({"num": tf.num().coeffs(), "den": tf.den().coeffs()})),
+                "tf_error": tf.as_ref().err(),
                 "poles": poles.iter().map(pj).collect::<Vec<_>>(),
                 "zeros": zeros.iter().map(|z| json!({"re": z.re, "im": z.im})).collect::<Vec<_>>(),
                 "zeros_error": zeros_error,
                 "dominant": dom.as_ref().map(pj),
-                "dc_gain": dc_gain,
+                "dc_gain": finite(dc_gain),
+                "dc_gains": (0..gains.nrows()).map(|i| (0..gains.ncols()).map(|j| finite(gains[(i, j)])).collect::<Vec<_>>()).collect::<Vec<_>>(),
                 "modal": modal.as_ref().map(|ma| json!({
                     "speed_states": ma.speed_states.iter().map(|&i| M::STATES[i]).collect::<Vec<_>>(),
                     "modes": ma.modes.iter().map(|md| json!({"omega": md.omega, "hz": md.hz, "rigid": md.rigid, "shape": md.shape})).collect::<Vec<_>>(),
@@ -130,28 +174,66 @@ impl VariantVisitor for Visit<'_> {
         if let Some(md) = &mode {
             outln!("  mode: {md}; linear states: {}", kept_names.join(", "));
         }
-        outln!("  equilibrium:");
-        for (n, v) in M::STATES.iter().zip(eq.x.iter()) {
-            outln!("    {n:<24} {v:.6e}");
-        }
-        outln!("  A =");
-        for r in rows(&ss.a) {
+        let summary = n > SUMMARY_ABOVE_STATES && !a.all;
+        if summary {
             outln!(
-                "    {}",
-                r.iter().map(|v| format!("{v:>13.5e}")).collect::<String>()
+                "  {n} states, {} inputs, {} outputs: a summary (--all prints A, B, C, every pole and mode; --json has everything)",
+                ss.n_inputs(),
+                ss.n_outputs()
             );
+        } else {
+            outln!("  equilibrium:");
+            for (n, v) in M::STATES.iter().zip(eq.x.iter()) {
+                outln!("    {n:<24} {v:.6e}");
+            }
+            outln!("  A =");
+            for r in rows(&ss.a) {
+                outln!(
+                    "    {}",
+                    r.iter().map(|v| format!("{v:>13.5e}")).collect::<String>()
+                );
+            }
+            for j in 0..ss.n_inputs() {
+                outln!("  B^T ({}) = {:?}", M::INPUTS[j], ss.b.column(j).as_slice());
+            }
+            for (r, name) in names.iter().enumerate().take(shown) {
+                outln!(
+                    "  C ({name}) = {:?}",
+                    ss.c.row(r).iter().collect::<Vec<_>>()
+                );
+            }
+            if let Ok(tf) = &tf {
+                outln!("  transfer function num {:?}", tf.num().coeffs());
+                outln!("                    den {:?}", tf.den().coeffs());
+            }
         }
-        outln!("  B^T = {:?}", ss.b.column(0).as_slice());
-        outln!(
-            "  C ({}) = {:?}",
-            M::OUTPUTS[out],
-            ss.c.row(0).iter().collect::<Vec<_>>()
-        );
-        outln!("  transfer function num {:?}", tf.num().coeffs());
-        outln!("                    den {:?}", tf.den().coeffs());
-        outln!("  DC gain {:.6e}", dc_gain);
-        outln!("  poles (wn rad/s, zeta):");
-        for d in &poles {
+        if shown == 1 && ss.n_inputs() <= 1 {
+            outln!("  DC gain {:.6e}", dc_gain);
+        } else {
+            outln!("  DC gains (output / input):");
+            for (r, name) in names.iter().enumerate().take(shown) {
+                outln!(
+                    "    {name:<24} {}",
+                    (0..gains.ncols())
+                        .map(|j| format!("{}: {:.6e}", M::INPUTS[j], gains[(r, j)]))
+                        .collect::<Vec<_>>()
+                        .join("   ")
+                );
+            }
+        }
+        let listed = if summary { SUMMARY_ROWS } else { usize::MAX };
+        let mut by_wn = poles.clone();
+        if summary {
+            by_wn.sort_by(|a, b| a.wn.total_cmp(&b.wn));
+            outln!(
+                "  lowest {} of {} poles (wn rad/s, zeta):",
+                listed.min(by_wn.len()),
+                by_wn.len()
+            );
+        } else {
+            outln!("  poles (wn rad/s, zeta):");
+        }
+        for d in by_wn.iter().take(listed) {
             outln!(
                 "    {:>12.5} {:+12.5}i   wn {:>10.4}   zeta {:.4}",
                 d.pole.re,
@@ -160,16 +242,18 @@ impl VariantVisitor for Visit<'_> {
                 d.zeta
             );
         }
-        match &zeros_error {
-            None => outln!(
-                "  zeros: {}",
-                zeros
-                    .iter()
-                    .map(|z| format!("{:.5}{:+.5}i", z.re, z.im))
-                    .collect::<Vec<_>>()
-                    .join(", ")
-            ),
-            Some(e) => outln!("  zeros: not computed ({e})"),
+        if !summary {
+            match &zeros_error {
+                None => outln!(
+                    "  zeros: {}",
+                    zeros
+                        .iter()
+                        .map(|z| format!("{:.5}{:+.5}i", z.re, z.im))
+                        .collect::<Vec<_>>()
+                        .join(", ")
+                ),
+                Some(e) => outln!("  zeros: not computed ({e})"),
+            }
         }
         if let Some(d) = dom {
             outln!(
@@ -181,8 +265,25 @@ impl VariantVisitor for Visit<'_> {
             );
         }
         if let Some(ma) = modal {
-            outln!("  undamped modes:");
-            for md in &ma.modes {
+            if summary {
+                outln!(
+                    "  lowest {} of {} undamped modes:",
+                    listed.min(ma.modes.len()),
+                    ma.modes.len()
+                );
+            } else {
+                outln!("  undamped modes:");
+            }
+            for md in ma.modes.iter().take(listed) {
+                if summary {
+                    outln!(
+                        "    {:>10.4} rad/s ({:.4} Hz){}",
+                        md.omega,
+                        md.hz,
+                        if md.rigid { " rigid" } else { "" }
+                    );
+                    continue;
+                }
                 outln!(
                     "    {:>10.4} rad/s ({:.4} Hz){}  shape {:?}",
                     md.omega,
@@ -196,6 +297,15 @@ impl VariantVisitor for Visit<'_> {
             }
         }
         Ok(())
+    }
+}
+
+/// `value` or `null` when not finite (JSON has no infinities).
+fn finite(v: f64) -> serde_json::Value {
+    if v.is_finite() {
+        json!(v)
+    } else {
+        serde_json::Value::Null
     }
 }
 

@@ -174,10 +174,11 @@ where
     I: IntoIterator<Item = T>,
     T: Into<OsString> + Clone,
 {
-    let mut m = Cli::command()
+    let cmd = Cli::command()
         .bin_name(name.to_string())
-        .mut_subcommands(negative_numbers)
-        .try_get_matches_from(args)?;
+        .mut_subcommands(negative_numbers);
+    let args = join_negative_values(&cmd, args.into_iter().map(Into::into).collect());
+    let mut m = cmd.try_get_matches_from(args)?;
     Cli::from_arg_matches_mut(&mut m)
 }
 
@@ -191,6 +192,47 @@ fn negative_numbers(c: clap::Command) -> clap::Command {
         .collect();
     ids.into_iter()
         .fold(c, |c, id| c.mut_arg(id, |a| a.allow_negative_numbers(true)))
+}
+
+/// `--opt -1e-6` as `--opt=-1e-6` where `--opt` takes a value: clap's own test for a
+/// negative number does not know exponents, and would read `-1e-6` as short options.
+fn join_negative_values(cmd: &clap::Command, args: Vec<OsString>) -> Vec<OsString> {
+    let sub = args
+        .iter()
+        .skip(1)
+        .filter_map(|a| a.to_str())
+        .find(|a| !a.starts_with('-'))
+        .and_then(|name| cmd.find_subcommand(name));
+    let takes_value = |long: &str| {
+        sub.is_some_and(|c| {
+            c.get_arguments()
+                .any(|a| a.get_long() == Some(long) && a.get_action().takes_values())
+        })
+    };
+    let mut out: Vec<OsString> = Vec::with_capacity(args.len());
+    let mut it = args.into_iter().peekable();
+    while let Some(a) = it.next() {
+        let joined = match (a.to_str(), it.peek().and_then(|n| n.to_str())) {
+            (Some(opt), Some(next))
+                if opt.starts_with("--")
+                    && !opt.contains('=')
+                    && next.starts_with('-')
+                    && next.parse::<f64>().is_ok()
+                    && takes_value(&opt[2..]) =>
+            {
+                Some(format!("{opt}={next}"))
+            }
+            _ => None,
+        };
+        match joined {
+            Some(j) => {
+                it.next();
+                out.push(j.into());
+            }
+            None => out.push(a),
+        }
+    }
+    out
 }
 
 /// Run a parsed command over `catalog` on the current thread.

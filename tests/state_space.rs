@@ -3,7 +3,7 @@
 //! linearisation against a hand derivation, and a large model's text summary.
 
 use gearbox::models::{driveline, shaft200, tiltrotor};
-use gearbox::nalgebra::{DMatrix, SVector};
+use gearbox::nalgebra::{Complex, DMatrix, SVector};
 use gearbox::{
     EquilibriumOptions, FrequencyResponse, Model, ParamSet, TransferFunction, bode, equilibrium,
     linearize, log_grid,
@@ -80,11 +80,22 @@ fn state_space_and_transfer_function_routes_agree_on_the_tiltrotor() {
             .unwrap()
             .with_poles(&ss.poles().unwrap());
         let by_ss = fr.bode(0, 0, &w).unwrap();
-        // The compliant model's characteristic polynomial spans 18 orders of magnitude
+        // The compliant model's characteristic polynomial spans many orders of magnitude
         // (the mesh mode near 6000 rad/s beside the 3 rad/s pole), which costs the
-        // polynomial route a few digits; the rigid one agrees to 1e-9 dB.
-        let tol = if compliant { 1e-7 } else { 1e-9 };
-        for k in 0..w.len() {
+        // polynomial route digits near the mesh's antiresonance; the rigid one agrees to
+        // 1e-9 dB. A third route, a dense complex LU of jωI − A, holds both to account.
+        let tol = if compliant { 1e-5 } else { 1e-9 };
+        for (k, &wk) in w.iter().enumerate() {
+            let n = ss.n_states();
+            let m = DMatrix::<Complex<f64>>::identity(n, n) * Complex::new(0.0, wk)
+                - ss.a.map(Complex::from);
+            let y = m.lu().solve(&ss.b.map(Complex::from)).unwrap();
+            let direct = 20.0 * (ss.c.map(Complex::<f64>::from) * y)[(0, 0)].norm().log10();
+            assert!(
+                (direct - by_ss.mag_db[k]).abs() < 1e-10,
+                "{wk}: {direct} vs {}",
+                by_ss.mag_db[k]
+            );
             assert!(
                 (by_tf.mag_db[k] - by_ss.mag_db[k]).abs() < tol,
                 "compliant {compliant}, w {}: {} vs {} dB",

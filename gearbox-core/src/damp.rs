@@ -93,6 +93,13 @@ pub fn dominant(poles: &[Complex<f64>]) -> Option<PoleDamping> {
         .map(|&p| PoleDamping::of(p))
 }
 
+/// The dominant oscillatory pair: of the poles with `Im > 0`, the one closest to the
+/// imaginary axis; its damped period is `2π/Im p`. `None` when no pole oscillates.
+pub fn dominant_pair(poles: &[Complex<f64>]) -> Option<PoleDamping> {
+    let pairs: Vec<Complex<f64>> = poles.iter().copied().filter(|p| p.im > 0.0).collect();
+    dominant(&pairs)
+}
+
 /// The report's (mistaken) pick, kept to reproduce its Table 4: MATLAB's
 /// `sort(poles, 'ComparisonMethod', 'real')` (ascending real part, ties broken by ascending
 /// imaginary part), then the first element, i.e. the pole with the most negative real part:

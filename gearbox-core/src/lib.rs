@@ -97,7 +97,7 @@ pub use solver::{
 
 // --- analysis re-exports (analysis work adds here) ---
 pub use bode::{Bode, Resonance, auto_grid, bode, log_grid};
-pub use damp::{PoleDamping, damp, dominant, dominant_by_report_method};
+pub use damp::{PoleDamping, damp, dominant, dominant_by_report_method, dominant_pair};
 pub use equilibrium::{Equilibrium, EquilibriumOptions, equilibrium, newton};
 pub use error::AnalysisError;
 pub use frequency_response::{FrequencyResponse, dc_gains, pole_grid};

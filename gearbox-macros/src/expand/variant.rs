@@ -120,6 +120,48 @@ fn quantities(train: &Train, v: &Variant) -> TokenStream {
     quote!(#krate::__private::Vec::from([#(#rows),*]))
 }
 
+/// `speed(g_in)` as `SPEED_G_IN`: upper case, every run of other characters one `_`.
+fn constant_name(prefix: &str, name: &str) -> String {
+    let mut out = String::from(prefix);
+    for c in name.chars() {
+        if c.is_ascii_alphanumeric() {
+            out.push(c.to_ascii_uppercase());
+        } else if !out.is_empty() && !out.ends_with('_') {
+            out.push('_');
+        }
+    }
+    out.trim_end_matches('_').to_string()
+}
+
+/// An index constant per state (`SPEED_MOTOR`), input (`INPUT_T_M`) and output
+/// (`OUTPUT_TWIST`); a name that two of them would share is left out rather than guessed.
+fn index_constants(states: &[String], inputs: &[String], outputs: &[String]) -> TokenStream {
+    let mut items: Vec<(String, usize, String)> = Vec::new();
+    for (what, prefix, names) in [
+        ("state", "", states),
+        ("input", "INPUT_", inputs),
+        ("output", "OUTPUT_", outputs),
+    ] {
+        for (i, n) in names.iter().enumerate() {
+            items.push((
+                constant_name(prefix, n),
+                i,
+                format!("Index of the {what} `{n}`."),
+            ));
+        }
+    }
+    let unique = |c: &str| items.iter().filter(|(d, _, _)| d == c).count() == 1;
+    let valid = |c: &str| c.chars().next().is_some_and(|ch| ch.is_ascii_alphabetic());
+    let code = items
+        .iter()
+        .filter(|(c, _, _)| unique(c) && valid(c))
+        .map(|(c, i, doc)| {
+            let id = format_ident!("{}", c);
+            quote!(#[doc = #doc] pub const #id: usize = #i;)
+        });
+    quote!(#(#code)*)
+}
+
 /// The identifier a named symbol binds in the generated code.
 fn code_name(s: &Sym) -> String {
     match s {
@@ -258,12 +300,20 @@ pub fn variant(train: &Train, v: &Variant) -> TokenStream {
     let zeros = (0..n).map(|_| quote!(0.0));
     let zeros2 = (0..n).map(|_| quote!(0.0));
 
+    let indices = index_constants(&state_names, &inputs_n, &outputs_n);
+
     quote! {
         #[doc = #doc]
         #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
         pub struct #ty;
 
         #inherent
+
+        /// Indices by name, for hand derivations, initial states and guesses:
+        /// `x[Self::SPEED_…]`, `u[Self::INPUT_…]`, `Self::OUTPUT_…`.
+        impl #ty {
+            #indices
+        }
 
         #[allow(unused_variables, unused_parens, non_snake_case, clippy::all)]
         impl #krate::__private::Model<#n> for #ty {

@@ -4,13 +4,15 @@
 use nalgebra::SVector;
 use serde_json::json;
 
+mod metrics;
+
 use super::common::{self, ModelArgs};
 use super::{CliError, print_json};
 use gearbox::Catalog;
 use gearbox::{
     Dopri5Options, EquilibriumOptions, Method, Model, Ode45Options, ParamSet, RodasOptions, Signal,
-    SimOptions, StepInfoOptions, SwitchMode, Trajectory, VariantVisitor, equilibrium,
-    initial_state_from, report_metrics, simulate as run_sim, stepinfo,
+    SimOptions, SwitchMode, Trajectory, VariantVisitor, equilibrium, initial_state_from,
+    simulate as run_sim,
 };
 
 /// The solvers `--solver` takes.
@@ -71,6 +73,11 @@ pub struct Args {
     /// Write a plot of the output against time to this SVG file (events marked).
     #[arg(long)]
     pub svg: Option<std::path::PathBuf>,
+    /// Which metrics the text shows: `accurate` (stepinfo, the damped period from the
+    /// dominant pair and from refined peaks) or `report` (the report's method); the JSON has
+    /// both.
+    #[arg(long, value_enum, default_value = "accurate")]
+    pub metrics: metrics::Which,
     /// Machine-readable output.
     #[arg(long)]
     pub json: bool,
@@ -221,6 +228,13 @@ pub struct Run<const N: usize> {
     pub ys: Vec<Vec<f64>>,
     pub samples: Vec<Sample<N>>,
     pub y_final: f64,
+    /// The equilibrium of the final inputs (the run's steady state), where there is one.
+    pub x_final: Option<SVector<f64, N>>,
+    /// The final inputs.
+    pub u_end: Vec<f64>,
+    /// The solver's relative and absolute tolerances.
+    pub rtol: f64,
+    pub atol: f64,
 }
 
 /// Every declared output at a state.
@@ -347,6 +361,11 @@ pub fn simulate<M: Model<N>, const N: usize>(m: M, a: &Args) -> Result<Run<N>, C
             ))
         }
     };
+    let (rtol, atol) = match &method {
+        Method::Ode45(o) => (o.rtol, o.atol),
+        Method::Dopri5(o) => (o.rtol, o.atol),
+        Method::Rodas(o) => (o.rtol, o.atol),
+    };
     let opts = SimOptions {
         method,
         ..SimOptions::default()
@@ -389,12 +408,16 @@ pub fn simulate<M: Model<N>, const N: usize>(m: M, a: &Args) -> Result<Run<N>, C
     // there is one.
     let x_end = *traj.x.last().unwrap_or(&x0);
     let u_end: Vec<f64> = signals.iter().map(|s| s.value(a.t_end)).collect();
-    let y_final = equilibrium(&m, &params, &u_end, &EquilibriumOptions::from_guess(x_end))
-        .map(|e| {
+    let x_final = equilibrium(&m, &params, &u_end, &EquilibriumOptions::from_guess(x_end))
+        .ok()
+        .map(|e| e.x);
+    let y_final = match &x_final {
+        Some(x) => {
             let mode = traj.mode_at(traj.t.len().saturating_sub(1));
-            m.output_in(output, &p, &e.x.data.0[0], &u_end, &mode)
-        })
-        .unwrap_or_else(|_| y.last().copied().unwrap_or(f64::NAN));
+            m.output_in(output, &p, &x.data.0[0], &u_end, &mode)
+        }
+        None => y.last().copied().unwrap_or(f64::NAN),
+    };
     Ok(Run {
         traj,
         signals,
@@ -404,6 +427,10 @@ pub fn simulate<M: Model<N>, const N: usize>(m: M, a: &Args) -> Result<Run<N>, C
         ys,
         samples,
         y_final,
+        x_final,
+        u_end,
+        rtol,
+        atol,
     })
 }
 
@@ -440,17 +467,11 @@ impl VariantVisitor for Visit<'_> {
         }
         // The metrics take one value per time: at a switch (a repeated time) the later one.
         let (mt, my) = strictly_increasing(&r.traj.t, &r.y);
-        // The report's metrics need 11 samples at least (a very short run has fewer).
-        let rep = report_metrics(&mt, &my).ok();
-        let si = stepinfo(&mt, &my, r.y_final, &StepInfoOptions::default()).ok();
+        let params = common::params::<M, N>(&a.model)?;
+        let mx = metrics::compute(&m, &params, &r, &mt, &my);
         let st = r.traj.stats;
         let out_name = M::OUTPUTS[r.output];
         if a.json {
-            let stepinfo = si.map(|s| {
-                json!({"rise_time": s.rise_time, "transient_time": s.transient_time, "settling_time": s.settling_time,
-                       "settling_min": s.settling_min, "settling_max": s.settling_max, "overshoot": s.overshoot,
-                       "undershoot": s.undershoot, "peak": s.peak, "peak_time": s.peak_time, "steady_state": r.y_final})
-            });
             let events: Vec<_> = r
                 .traj
                 .events
@@ -480,11 +501,7 @@ impl VariantVisitor for Visit<'_> {
                 "output": r.y,
                 "events": events,
                 "samples": samples,
-                "metrics": {
-                    "report": rep.as_ref().map(|rep| json!({"steady_state": rep.steady_state, "overshoot": rep.overshoot, "period": rep.period,
-                               "peaks": rep.peak_times.iter().zip(&rep.peak_values).map(|(t, y)| json!({"t": t, "y": y})).collect::<Vec<_>>()})),
-                    "stepinfo": stepinfo,
-                },
+                "metrics": metrics::json(&mx, r.y_final),
                 "stats": {"steps": st.steps, "failed": st.rejected, "rhs_evals": st.rhs_evals, "jacobian_evals": st.jacobian_evals,
                           "lu_decompositions": st.lu_decompositions, "points": st.points, "segments": r.traj.segments.len()},
             });
@@ -532,25 +549,8 @@ impl VariantVisitor for Visit<'_> {
             }
         }
         outln!("  output {out_name}:");
-        if let Some(rep) = &rep {
-            outln!(
-                "    report metrics:   steady {:.6e}, overshoot {:.6e}, period {:.6} s ({} peaks)",
-                rep.steady_state,
-                rep.overshoot,
-                rep.period,
-                rep.peak_times.len()
-            );
-        }
-        if let Some(s) = si {
-            outln!(
-                "    stepinfo:         rise {:.4} s, settling {:.4} s, overshoot {:.2} %, peak {:.6e} at {:.4} s (final {:.6e})",
-                s.rise_time,
-                s.settling_time,
-                s.overshoot,
-                s.peak,
-                s.peak_time,
-                r.y_final
-            );
+        for line in metrics::lines(&mx, r.y_final, a.metrics) {
+            outln!("    {line}");
         }
         if let Some(x) = r.traj.x.last() {
             outln!("  final state:");

@@ -3,8 +3,8 @@
 //! times, and the linearisation (equilibrium, A, B, C, D, transfer function, poles,
 //! dominant pair, DC gain).
 
-use crate::common::tiltrotor::{K1, equilibrium};
-use crate::common::{assert_close, json};
+use crate::common::tiltrotor::{self, K1, equilibrium};
+use crate::common::{assert_close, json, num, succeeds};
 
 #[test]
 fn simulate_json_with_a_parameter_override() {
@@ -138,4 +138,73 @@ fn linearize_a_hundred_state_model_reports_poles_and_dc_gain() {
         "a damped model"
     );
     assert!(v["dc_gain"].as_f64().is_some_and(f64::is_finite));
+}
+
+#[test]
+fn simulate_leads_with_the_accurate_metrics() {
+    use gearbox::nalgebra::Complex;
+    // The damped period of the dominant pair at the final equilibrium: the pair must be a
+    // root of the hand characteristic polynomial of (20)–(22) linearised at Tm = 30, and the
+    // period 2π/ωd (the corrected 0.246 s of the report's Tm = 30 column).
+    let v = json(&[
+        "simulate",
+        "tiltrotor",
+        "--torque",
+        "30",
+        "--solver",
+        "dopri5",
+        "--rtol",
+        "1e-9",
+        "--atol",
+        "1e-12",
+        "--json",
+    ]);
+    let pair = &v["metrics"]["period"]["pair"];
+    let l = Complex::new(num(&pair["re"]), num(&pair["im"]));
+    let (a2, a1, a0) = tiltrotor::twist_den(30.0);
+    let p = l * l * l + a2 * l * l + a1 * l + a0;
+    assert!(p.norm() < 1e-9 * l.norm().powi(3), "{l} is not a root: {p}");
+    let period = num(&pair["period"]);
+    assert!((period - 2.0 * std::f64::consts::PI / l.im).abs() < 1e-15);
+    assert!((period - 0.2461).abs() < 5e-5, "{period}");
+    // The refined maxima of a tight run give the same period to the amplitude's nonlinear
+    // shift (under 1 %), where the report's grid peaks of a default ode45 run do not.
+    let peaks = num(&v["metrics"]["period"]["peaks"]["period"]);
+    assert!(
+        (peaks - period).abs() < 0.01 * period,
+        "{peaks} vs {period}"
+    );
+    // The text leads with stepinfo and the damped period; the report's method on request.
+    let text = succeeds(&["simulate", "tiltrotor", "--torque", "30"]);
+    assert!(text.contains("stepinfo:") && text.contains("damped period:    0.2461"));
+    assert!(
+        text.contains("tighten --rtol"),
+        "ode45's ripple maxima are flagged: {text}"
+    );
+    assert!(!text.contains("report metrics"));
+    let text = succeeds(&[
+        "simulate",
+        "tiltrotor",
+        "--torque",
+        "30",
+        "--metrics",
+        "report",
+    ]);
+    // The report's Table 2, Tm = 30 column, to its printed digits.
+    let line = text
+        .lines()
+        .find(|l| l.contains("report metrics:"))
+        .unwrap();
+    let field = |name: &str| -> f64 {
+        let rest = &line[line.find(name).unwrap() + name.len()..];
+        rest.trim_start()
+            .split([',', ' '])
+            .next()
+            .unwrap()
+            .parse()
+            .unwrap()
+    };
+    assert_eq!(format!("{:.5}", field("steady")), "0.02371");
+    assert_eq!(format!("{:.5}", field("overshoot")), "0.00771");
+    assert_eq!(format!("{:.5}", field("period")), "0.21886");
 }

@@ -81,6 +81,7 @@ pub mod linear_step;
 pub mod linearize;
 pub mod linearize_mode;
 pub mod modal;
+pub mod parameter_sweep;
 pub mod polynomial;
 pub mod step_metrics;
 pub mod transfer_function;
@@ -110,6 +111,7 @@ pub use linearize_mode::{
     linearize_mode, linearize_mode_outputs,
 };
 pub use modal::{DampedMode, ModalAnalysis, Mode, Normalization, damped_modes, undamped_modes};
+pub use parameter_sweep::{SweepError, SweepPoint, parameter_sweep, sweep_values};
 pub use polynomial::{Polynomial, eigenvalues};
 pub use step_metrics::report as report_metrics;
 pub use step_metrics::{

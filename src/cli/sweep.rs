@@ -9,9 +9,10 @@
 //! The swept parameter must not also be given with `--set`.
 //!
 //! **Operating point.** The first input is `--at` (default 1.0, the report's operating torque
-//! Tm_eq = 1 N·m), other inputs from `--input` (default 0). The equilibrium of the first value
-//! starts Newton from rest (all states 0); each later one starts from the previous value's
-//! equilibrium (continuation), and only if that fails once more from rest.
+//! Tm_eq = 1 N·m), other inputs from `--input` (default 0). The sweep itself is
+//! [`gearbox::parameter_sweep`]: the equilibrium of the first value starts Newton from rest
+//! (all states 0); each later one starts from the previous value's equilibrium
+//! (continuation), and only if that fails once more from rest.
 //!
 //! **Modes.** `modes[]` are the damped modes from the poles of the linearisation (eigenvalues
 //! of A): one entry per conjugate pair (its `Im > 0` member) and per real pole, in increasing
@@ -48,12 +49,8 @@ use serde_json::json;
 use super::common::{self, ModelArgs, check_writable, write_file};
 use super::{CliError, print_json};
 use gearbox::Catalog;
-use gearbox::nalgebra::SVector;
 use gearbox::plot::{LINE_CHART_SIZE, LineChart, Series, line_chart};
-use gearbox::{
-    DampedMode, EquilibriumOptions, Model, Normalization, ParamSet, VariantVisitor, damped_modes,
-    equilibrium, linearize, undamped_modes,
-};
+use gearbox::{DampedMode, Model, ParamSet, SweepPoint, VariantVisitor};
 
 /// Largest sweep accepted.
 const MAX_POINTS: usize = 100_000;
@@ -132,24 +129,7 @@ fn sweep_values(a: &Args) -> Result<Vec<f64>, CliError> {
             short(v)
         )));
     }
-    let last = (n - 1) as f64;
-    let (lo, hi) = if a.log {
-        (a.from.log10(), a.to.log10())
-    } else {
-        (a.from, a.to)
-    };
-    Ok((0..n)
-        .map(|k| match k {
-            0 => a.from,
-            _ if k == n - 1 => a.to,
-            _ => {
-                // (1 − t)·lo + t·hi: no overflow for ends near ±f64::MAX.
-                let t = k as f64 / last;
-                let v = (1.0 - t) * lo + t * hi;
-                if a.log { 10f64.powf(v) } else { v }
-            }
-        })
-        .collect())
+    Ok(gearbox::sweep_values(a.from, a.to, n, a.log))
 }
 
 /// The `[#####     ] 12/41` text of the progress bar.
@@ -217,15 +197,6 @@ impl Progress {
     }
 }
 
-/// One computed point.
-struct Point<const N: usize> {
-    value: f64,
-    x: SVector<f64, N>,
-    iterations: usize,
-    modes: Vec<DampedMode>,
-    undamped: Vec<f64>,
-}
-
 /// `v` for CSV cells and messages: the shortest representation that reads back exactly, in
 /// scientific notation when very small or very large.
 fn short(v: f64) -> String {
@@ -267,7 +238,7 @@ impl Visit<'_> {
     fn csv<M: Model<N>, const N: usize>(
         &self,
         unit: &str,
-        pts: &[Point<N>],
+        pts: &[SweepPoint<N>],
     ) -> Result<Vec<u8>, CliError> {
         let a = self.0;
         let nu = pts.iter().map(|p| p.undamped.len()).max().unwrap_or(0);
@@ -309,7 +280,7 @@ impl Visit<'_> {
     fn svg<M: Model<N>, const N: usize>(
         &self,
         unit: &str,
-        pts: &[Point<N>],
+        pts: &[SweepPoint<N>],
     ) -> Result<String, CliError> {
         let a = self.0;
         let xs: Vec<f64> = pts.iter().map(|p| p.value).collect();
@@ -326,7 +297,7 @@ impl Visit<'_> {
                 series.push(Series::new(label, x, y).colour(i));
             }
         }
-        let pairs = |p: &Point<N>| -> Vec<f64> {
+        let pairs = |p: &SweepPoint<N>| -> Vec<f64> {
             p.modes
                 .iter()
                 .filter(|m| m.oscillatory)
@@ -401,20 +372,16 @@ impl VariantVisitor for Visit<'_> {
         }
         let base = common::params::<M, N>(&a.model)?;
         let u = common::inputs::<M, N>(&a.model, a.at, "--at")?;
-        let out = common::output(&m, None)?;
-        // Every value is checked before anything is computed.
-        let params: Vec<M::Params> = values
-            .iter()
-            .map(|&v| {
-                let mut p = base.clone();
-                p.set(&a.param, v)?;
-                p.validate()?;
-                Ok(p)
-            })
-            .collect::<Result<_, gearbox::ParamError>>()
-            .map_err(|e| {
-                CliError::Usage(format!("sweep of `{}`: a value is rejected: {e}", a.param))
-            })?;
+        common::output(&m, None)?;
+        // Every value is checked before anything is computed (by the sweep, first).
+        for &v in &values {
+            let mut p = base.clone();
+            p.set(&a.param, v)
+                .and_then(|()| p.validate())
+                .map_err(|e| {
+                    CliError::Usage(format!("sweep of `{}`: a value is rejected: {e}", a.param))
+                })?;
+        }
         for (flag, p) in [("--csv", &a.csv), ("--svg", &a.svg)] {
             if let Some(p) = p {
                 check_writable(flag, p)?;
@@ -423,51 +390,27 @@ impl VariantVisitor for Visit<'_> {
 
         let n = values.len();
         let mut progress = Progress::new(n, !a.json && std::io::stderr().is_terminal());
-        let mut pts: Vec<Point<N>> = Vec::with_capacity(n);
-        let result = (|| {
-            let mut guess: Option<SVector<f64, N>> = None;
-            for (i, (&v, p)) in values.iter().zip(&params).enumerate() {
-                let failed = |e: gearbox::AnalysisError| {
-                    CliError::Failed(format!(
-                        "{} / {}: sweep point {}/{n}, {} = {}: {e}",
-                        M::TRAIN,
-                        M::VARIANT,
-                        i + 1,
-                        a.param,
-                        short(v)
-                    ))
-                };
-                let rest = EquilibriumOptions::default();
-                let eq = match guess {
-                    Some(x0) => equilibrium(&m, p, &u, &EquilibriumOptions::from_guess(x0))
-                        .or_else(|_| equilibrium(&m, p, &u, &rest)),
-                    None => equilibrium(&m, p, &u, &rest),
-                }
-                .map_err(failed)?;
-                let ss = linearize(&m, p, &eq.x, &u, M::OUTPUTS[out]).map_err(failed)?;
-                let modes = damped_modes(&ss.poles().map_err(failed)?);
-                let modal = undamped_modes(&m.structure(&p.values()), Normalization::MaxAbs)
-                    .map_err(failed)?;
-                let undamped = modal
-                    .modes
-                    .iter()
-                    .filter(|md| !md.rigid)
-                    .map(|md| md.omega)
-                    .collect();
-                guess = Some(eq.x);
-                pts.push(Point {
-                    value: v,
-                    x: eq.x,
-                    iterations: eq.iterations,
-                    modes,
-                    undamped,
-                });
-                progress.tick(i + 1);
-            }
-            Ok::<(), CliError>(())
-        })();
+        let result =
+            gearbox::parameter_sweep(&m, &base, &a.param, &values, &u, |i| progress.tick(i));
         progress.finish();
-        result?;
+        let pts: Vec<SweepPoint<N>> = result.map_err(|e| match e {
+            gearbox::SweepError::Param(e) => {
+                CliError::Usage(format!("sweep of `{}`: a value is rejected: {e}", a.param))
+            }
+            gearbox::SweepError::Point {
+                index,
+                total,
+                param,
+                value,
+                source,
+            } => CliError::Failed(format!(
+                "{} / {}: sweep point {}/{total}, {param} = {}: {source}",
+                M::TRAIN,
+                M::VARIANT,
+                index + 1,
+                short(value)
+            )),
+        })?;
 
         if let Some(path) = &a.csv {
             let bytes = self.csv::<M, N>(info.unit, &pts)?;

@@ -6,8 +6,9 @@ use crate::study::{self, Study};
 use gearbox_core::{Model, Normalization, ParamSet, undamped_modes};
 use gearbox_models::tiltrotor::{Compliant, Params};
 
-/// One generated file: its name in the output folder and its content.
-pub struct Figure {
+/// One figure of the report as a generated file: its name in the output folder, its caption
+/// and its SVG text (not to be confused with the plot module's internal figure spec).
+pub struct ReportFigure {
     /// File name, e.g. `figure4.svg`.
     pub file: &'static str,
     /// What it shows (the caption in `report.md`).
@@ -21,7 +22,7 @@ fn torque_label(tm: f64) -> String {
 }
 
 /// Every figure of the report and of the corrected analysis.
-pub fn report_figures(s: &Study, params: &Params) -> Result<Vec<Figure>, PlotError> {
+pub fn report_figures(s: &Study, params: &Params) -> Result<Vec<ReportFigure>, PlotError> {
     let f = &s.figures;
     let (lw, lh) = plot::LINE_CHART_SIZE;
     let (bw, bh) = plot::BODE_CHART_SIZE;
@@ -35,7 +36,7 @@ pub fn report_figures(s: &Study, params: &Params) -> Result<Vec<Figure>, PlotErr
             .map(|(t, tm)| Series::new(torque_label(tm), t.t.clone(), t.y.clone()))
             .collect()
     };
-    out.push(Figure {
+    out.push(ReportFigure {
         file: "figure4.svg",
         caption: "Figure 4 (as in the report): step response of the nonlinear model, ode45 with MATLAB's defaults.".into(),
         svg: plot::line_chart(
@@ -54,7 +55,7 @@ pub fn report_figures(s: &Study, params: &Params) -> Result<Vec<Figure>, PlotErr
     });
 
     /* Figure 5: the report's linear step, with its output matrix (a twist *rate*) */
-    out.push(Figure {
+    out.push(ReportFigure {
         file: "figure5.svg",
         caption: "Figure 5 (as in the report): step(T·sys, 5) of the linearised model with the report's C = [1 0 −R3/R2]; the axis says θ1 − θ2 as the report's does, but the curve is the twist rate dq2/dt in rad/s.".into(),
         svg: plot::line_chart(
@@ -77,7 +78,7 @@ pub fn report_figures(s: &Study, params: &Params) -> Result<Vec<Figure>, PlotErr
         study::bode_of(&f.report_tf, 400).map_err(|e| PlotError::Backend(e.to_string()))?;
     let peaks =
         |b: &gearbox_core::Bode| b.peaks.iter().map(|p| (p.w, p.mag_db)).collect::<Vec<_>>();
-    out.push(Figure {
+    out.push(ReportFigure {
         file: "figure6.svg",
         caption: "Figure 6 (as in the report): Bode plot of the report's channel (input torque to twist rate).".into(),
         svg: plot::bode_chart("Bode Plot of the System", &b_report.w, &b_report.mag_db, &b_report.phase_deg, &peaks(&b_report), bw, bh)?,
@@ -98,7 +99,7 @@ pub fn report_figures(s: &Study, params: &Params) -> Result<Vec<Figure>, PlotErr
         } else {
             &s.corrected.tm_30
         };
-        out.push(Figure {
+        out.push(ReportFigure {
             file,
             caption: format!(
                 "Corrected: the twist of the linearised model (C = [0 1 0], step of Tm − 1 from the Tm_eq = 1 operating point, started at rest) against the nonlinear twist, Tm = {tm} N·m. Steady twist: linear {:.4e} rad, nonlinear {:.4e} rad.",
@@ -128,7 +129,7 @@ pub fn report_figures(s: &Study, params: &Params) -> Result<Vec<Figure>, PlotErr
     /* Corrected: Bode of the twist channel, dominant resonance marked */
     let b_twist =
         study::bode_of(&f.twist_tf, 400).map_err(|e| PlotError::Backend(e.to_string()))?;
-    out.push(Figure {
+    out.push(ReportFigure {
         file: "corrected_bode.svg",
         caption: format!(
             "Corrected: Bode plot of the twist channel (C = [0 1 0]) beside the report's channel; the dominant pair ωn = {:.3} rad/s, ζ = {:.4} gives the resonance.",
@@ -167,7 +168,7 @@ pub fn report_figures(s: &Study, params: &Params) -> Result<Vec<Figure>, PlotErr
             (label, m.shape.clone())
         })
         .collect();
-    out.push(Figure {
+    out.push(ReportFigure {
         file: "mode_shapes.svg",
         caption: "Corrected: undamped mode shapes of the compliant gearbox (k_mesh = 1e8 N/m), in the speed coordinates, scaled to a largest component of 1: the rigid-body rotation, the shaft mode, and the mesh mode.".into(),
         svg: plot::mode_shapes_chart("Undamped mode shapes (compliant mesh)", &coords, &modes, plot::MODE_SHAPES_SIZE.0, plot::MODE_SHAPES_SIZE.1)?,
@@ -180,7 +181,7 @@ fn f5(v: f64) -> String {
 }
 
 /// `report.md`: the tables (report-compatible and corrected, with the reasons) and the figures.
-pub fn report_markdown(s: &Study, figures: &[Figure]) -> String {
+pub fn report_markdown(s: &Study, figures: &[ReportFigure]) -> String {
     let mut m = String::new();
     let t2 = &s.table2;
     let t3 = &s.table3;

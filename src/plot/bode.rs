@@ -1,12 +1,32 @@
 //! [`bode_chart`] and [`bode_chart_multi`]: magnitude over phase on a logarithmic
 //! frequency axis.
 
-use super::figure::{self, Curve, Figure, Note, Panel, XKind, YKind};
+use super::check;
+use super::error::PlotError;
+use super::render;
+use super::spec::{Curve, FigureSpec, Note, Panel, XKind, YKind};
 use super::text;
-use super::{BodeCurve, PlotError, check};
+
+/// Default size (width, height) in pixels of a [`bode_chart`] or [`bode_chart_multi`].
+pub const BODE_CHART_SIZE: (u32, u32) = (900, 720);
+
+/// One frequency response of a [`bode_chart_multi`].
+#[derive(Clone, Debug, PartialEq)]
+pub struct BodeCurve {
+    /// Legend text; an empty label leaves the curve out of the legend.
+    pub label: String,
+    /// Frequencies in rad/s, positive.
+    pub w: Vec<f64>,
+    /// Magnitude in dB at each frequency.
+    pub mag_db: Vec<f64>,
+    /// Phase in degrees at each frequency (unwrapped, as the caller wants it shown).
+    pub phase_deg: Vec<f64>,
+    /// Resonance peaks `(w, mag_db)` to mark with a dot and a `"28.84 rad/s, -17.9 dB"` label.
+    pub peaks: Vec<(f64, f64)>,
+}
 
 /// Draws one frequency response as a Bode plot of `width × height` pixels
-/// ([`super::BODE_CHART_SIZE`] is a good default): magnitude in dB above phase in degrees,
+/// ([`BODE_CHART_SIZE`] is a good default): magnitude in dB above phase in degrees,
 /// over "Frequency (rad/s)" on a logarithmic axis of whole decades, with each resonance peak
 /// `(w, mag_db)` marked by a dot and a label such as `"28.84 rad/s, -17.9 dB"`.
 ///
@@ -94,7 +114,7 @@ pub fn bode_chart_multi(
         mag.push(curve(m));
         phase.push(curve(p));
     }
-    let fig = Figure {
+    let spec = FigureSpec {
         title: title.to_string(),
         x_kind: XKind::Log,
         x_desc: "Frequency (rad/s)".into(),
@@ -117,7 +137,7 @@ pub fn bode_chart_multi(
             },
         ],
     };
-    figure::render(&fig, width, height)
+    render::render(&spec, width, height)
 }
 
 /// `"28.84 rad/s, -17.9 dB"`: the frequency to four significant digits, the magnitude to a

@@ -2,7 +2,7 @@
 //! into checked `(x, y)` points here, so the drawing code never sees NaN, an empty series or
 //! a non-positive value on a logarithmic axis.
 
-use super::PlotError;
+use super::error::PlotError;
 
 /// The name used in errors for series `index` with `label`.
 pub(crate) fn name(kind: &str, index: usize, label: &str) -> String {

@@ -1,5 +1,7 @@
-//! Layout: where the plots, the legend and the annotation boxes go, decided before anything
-//! is drawn.
+//! Layout: where the plots, the legend and the annotation boxes go, decided from a
+//! [`FigureSpec`] before anything is drawn. The result, a [`Plan`] in drawing units (plot
+//! areas, axes with their ticks and labels, legend and annotation boxes), is what
+//! [`super::render`] draws; this module knows nothing of plotters' drawing.
 //!
 //! The vertical layout is fixed by the font sizes (title, a strip above each panel for an
 //! axis factor, the x tick labels and description under the last panel). The left label
@@ -9,9 +11,9 @@
 //! least; when no corner is free, or an annotation near the top does not fit, the panel's y
 //! range is extended upwards by the height it needs and the layout is redone (twice at most).
 
-use super::PlotError;
 use super::axis::Axis;
-use super::figure::{Figure, Panel, XKind, YKind};
+use super::error::PlotError;
+use super::spec::{FigureSpec, Panel, XKind, YKind};
 use super::text::{self, DESC_PX, LEGEND_PX, NOTE_PX, S, SF, TICK_PX, TITLE_PX};
 
 /// Outer margins, in units (CSS pixels times `S`).
@@ -163,15 +165,15 @@ pub(crate) struct Plan {
     pub panels: Vec<PanelPlan>,
 }
 
-/// Lays out `fig` on a `width × height` canvas.
-pub(crate) fn plan(fig: &Figure, width: u32, height: u32) -> Result<Plan, PlotError> {
+/// Lays out `spec` on a `width × height` canvas.
+pub(crate) fn plan(spec: &FigureSpec, width: u32, height: u32) -> Result<Plan, PlotError> {
     let too_small = PlotError::TooSmall { width, height };
     let (w, h) = (
         i32::try_from(width).map_err(|_| too_small.clone())?,
         i32::try_from(height).map_err(|_| too_small.clone())?,
     );
-    let n = fig.panels.len() as i32;
-    let title_h = if fig.title.is_empty() {
+    let n = spec.panels.len() as i32;
+    let title_h = if spec.title.is_empty() {
         0
     } else {
         (TITLE_PX * 1.3).ceil() as i32
@@ -187,10 +189,10 @@ pub(crate) fn plan(fig: &Figure, width: u32, height: u32) -> Result<Plan, PlotEr
         .map(|i| crisp_up(top + PANEL_TOP + i * (ph + PANEL_TOP + PANEL_GAP)))
         .collect();
 
-    let mut reserve = vec![0.0_f64; fig.panels.len()];
+    let mut reserve = vec![0.0_f64; spec.panels.len()];
     let mut attempt = 0;
     loop {
-        let ys: Vec<Axis> = fig
+        let ys: Vec<Axis> = spec
             .panels
             .iter()
             .zip(&reserve)
@@ -208,7 +210,7 @@ pub(crate) fn plan(fig: &Figure, width: u32, height: u32) -> Result<Plan, PlotEr
         // The x axis depends on the plot width, which depends on how far the last tick label
         // sticks out on the right: two passes settle it.
         let mut right_margin = 24 * S;
-        let mut x = x_axis(fig, w - right_margin - l);
+        let mut x = x_axis(spec, w - right_margin - l);
         for _ in 0..2 {
             let r = w - right_margin;
             let overhang = match (x.major.last(), x.labels.last()) {
@@ -223,7 +225,7 @@ pub(crate) fn plan(fig: &Figure, width: u32, height: u32) -> Result<Plan, PlotEr
                 break;
             }
             right_margin = need;
-            x = x_axis(fig, w - right_margin - l);
+            x = x_axis(spec, w - right_margin - l);
         }
         let r = crisp_down(w - right_margin - 1) + 1;
         if r - l < MIN_PLOT {
@@ -232,7 +234,7 @@ pub(crate) fn plan(fig: &Figure, width: u32, height: u32) -> Result<Plan, PlotEr
 
         let mut panels = vec![];
         let mut more = false;
-        for (i, (panel, y)) in fig.panels.iter().zip(ys).enumerate() {
+        for (i, (panel, y)) in spec.panels.iter().zip(ys).enumerate() {
             let mut pp = PanelPlan {
                 l,
                 t: tops[i],
@@ -273,16 +275,16 @@ pub(crate) fn crisp_down(v: i32) -> i32 {
 }
 
 /// The shared x axis over every panel's curves and annotations.
-fn x_axis(fig: &Figure, plot_w: i32) -> Axis {
+fn x_axis(spec: &FigureSpec, plot_w: i32) -> Axis {
     let max_ticks = (plot_w / (85 * S)).max(2) as usize;
-    let xs = fig.panels.iter().flat_map(|p| {
+    let xs = spec.panels.iter().flat_map(|p| {
         p.curves
             .iter()
             .flat_map(|c| c.pts.iter().map(|p| p.0))
             .chain(p.notes.iter().map(|n| n.x))
     });
     let (lo, hi) = bounds(xs);
-    match &fig.x_kind {
+    match &spec.x_kind {
         XKind::Linear => Axis::linear(lo, hi, max_ticks, 0.0),
         XKind::Log => Axis::log10(lo, hi, (plot_w / (50 * S)).max(2) as usize),
         XKind::Category(names) => {

@@ -1,11 +1,16 @@
 //! [`mode_shapes_chart`]: mode shapes over the model's coordinates.
 
-use super::figure::{self, Curve, Figure, Panel, XKind, YKind};
+use super::check;
+use super::error::PlotError;
+use super::render;
+use super::spec::{Curve, FigureSpec, Panel, XKind, YKind};
 use super::text;
-use super::{PlotError, check};
+
+/// Default size (width, height) in pixels of a [`mode_shapes_chart`].
+pub const MODE_SHAPES_SIZE: (u32, u32) = (900, 560);
 
 /// Draws mode shapes as an SVG document of `width × height` pixels
-/// ([`super::MODE_SHAPES_SIZE`] is a good default): each mode is a polyline with a dot at
+/// ([`MODE_SHAPES_SIZE`] is a good default): each mode is a polyline with a dot at
 /// every coordinate, x the coordinate's position (tick labels: `coords`), y its amplitude,
 /// plotted as given (normalise before calling, for instance to a largest component of 1).
 /// A line marks zero amplitude, so the nodes of each mode show; the legend lists the mode
@@ -48,7 +53,7 @@ pub fn mode_shapes_chart(
             })
         })
         .collect::<Result<Vec<_>, PlotError>>()?;
-    let fig = Figure {
+    let spec = FigureSpec {
         title: title.to_string(),
         x_kind: XKind::Category(coords.to_vec()),
         x_desc: "Coordinate".into(),
@@ -61,5 +66,5 @@ pub fn mode_shapes_chart(
             legend: true,
         }],
     };
-    figure::render(&fig, width, height)
+    render::render(&spec, width, height)
 }

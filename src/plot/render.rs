@@ -1,8 +1,8 @@
-//! A figure of stacked panels sharing one x axis, and its drawing with plotters.
+//! The renderer: a [`FigureSpec`] laid out by [`layout::plan`], drawn with plotters.
 //!
-//! Every public chart builds a [`Figure`] from checked data and calls [`render`]: layout
-//! first ([`super::layout::plan`]), then one plotters chart per panel on a shared SVG
-//! canvas: grid, curves, zero line, frame, annotations, legend.
+//! [`render`] converts the requested size to drawing units, asks the layout for the plot
+//! areas, axes, legend and annotation boxes, then draws one plotters chart per panel on a
+//! shared SVG canvas: grid, curves, zero line, frame, annotations, legend.
 //!
 //! plotters' SVG backend has no dash attribute and splits a dashed series into one
 //! `<polyline>` per dash; here a dashed curve is drawn as one polyline with a sentinel
@@ -18,75 +18,11 @@ use plotters::prelude::{ChartBuilder, DrawingArea, IntoDrawingArea, LineSeries, 
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 use plotters::style::{Color, RGBAColor, RGBColor, ShapeStyle, WHITE};
 
-use super::PlotError;
 use super::axis::Axis;
+use super::error::PlotError;
 use super::layout::{self, LEGEND_PAD, LEGEND_ROW, LEGEND_SAMPLE, NOTE_PAD, PanelPlan, Plan};
+use super::spec::{Curve, FigureSpec, Panel};
 use super::text::{self, DESC_PX, INK, LEGEND_PX, NOTE_PX, S, TICK_PX, TITLE_PX};
-
-/// The kind of the shared x axis.
-#[derive(Clone, Debug)]
-pub(crate) enum XKind {
-    /// Linear, exactly the data range.
-    Linear,
-    /// Logarithmic in whole decades.
-    Log,
-    /// Named positions 0, 1, …, n − 1.
-    Category(Vec<String>),
-}
-
-/// The kind of a panel's y axis.
-#[derive(Clone, Copy, Debug)]
-pub(crate) enum YKind {
-    /// Linear with 1–2–5 steps.
-    Linear,
-    /// Degrees, with 15°/45°/90° steps.
-    Degrees,
-    /// Logarithmic in whole decades.
-    Log,
-}
-
-/// One curve, checked.
-#[derive(Clone, Debug)]
-pub(crate) struct Curve {
-    pub label: String,
-    pub pts: Vec<(f64, f64)>,
-    pub colour: RGBColor,
-    pub dashed: bool,
-    /// A dot at every point (mode shapes: few points, each one meaningful).
-    pub dots: bool,
-}
-
-/// A labelled dot, checked.
-#[derive(Clone, Debug)]
-pub(crate) struct Note {
-    pub x: f64,
-    pub y: f64,
-    pub text: String,
-    pub colour: RGBColor,
-}
-
-/// One plot of a figure.
-#[derive(Clone, Debug)]
-pub(crate) struct Panel {
-    pub y_kind: YKind,
-    pub y_desc: String,
-    pub curves: Vec<Curve>,
-    pub notes: Vec<Note>,
-    /// A darker line at y = 0 (and 0 kept in range).
-    pub zero_line: bool,
-    /// List the labelled curves in a legend.
-    pub legend: bool,
-}
-
-/// Panels stacked top to bottom over one x axis; only the last shows the x tick labels and
-/// the x description.
-#[derive(Clone, Debug)]
-pub(crate) struct Figure {
-    pub title: String,
-    pub x_kind: XKind,
-    pub x_desc: String,
-    pub panels: Vec<Panel>,
-}
 
 /// Line width of the curves, in units (CSS pixels times `S`).
 const CURVE_WIDTH: u32 = 2 * S as u32;
@@ -104,8 +40,8 @@ const DASH_PATTERN: &str = r#"opacity="1" stroke-dasharray="36 20""#;
 /// Frame, axis and tick colour.
 const FRAME: RGBColor = RGBColor(64, 64, 64);
 
-/// Draws `fig` as an SVG document of `width × height` pixels.
-pub(crate) fn render(fig: &Figure, width: u32, height: u32) -> Result<String, PlotError> {
+/// Draws `spec` as an SVG document of `width × height` pixels: layout, drawing, finish.
+pub(crate) fn render(spec: &FigureSpec, width: u32, height: u32) -> Result<String, PlotError> {
     let too_small = PlotError::TooSmall { width, height };
     let units = |v: u32| {
         v.checked_mul(S as u32)
@@ -113,33 +49,40 @@ pub(crate) fn render(fig: &Figure, width: u32, height: u32) -> Result<String, Pl
             .ok_or_else(|| too_small.clone())
     };
     let (uw, uh) = (units(width)?, units(height)?);
-    let plan = layout::plan(fig, uw, uh).map_err(|_| too_small.clone())?;
+    let plan = layout::plan(spec, uw, uh).map_err(|_| too_small)?;
+    let svg = draw(spec, &plan, (uw, uh))?;
+    Ok(finish(svg, (width, height), (uw, uh)))
+}
+
+/// Draws `spec`, laid out as `plan`, on a canvas of `uw × uh` units: the title, then each
+/// panel. The SVG is plotters' own, before [`finish`].
+fn draw(spec: &FigureSpec, plan: &Plan, (uw, uh): (u32, u32)) -> Result<String, PlotError> {
     let mut svg = String::new();
     {
         let root = SVGBackend::with_string(&mut svg, (uw, uh)).into_drawing_area();
         root.fill(&WHITE).map_err(backend)?;
-        if !fig.title.is_empty() {
+        if !spec.title.is_empty() {
             let p0 = &plan.panels[0];
             // A title too long for the canvas is set smaller (down to 60 %).
-            let fit = f64::from(uw) * 0.96 / text::width(&fig.title, TITLE_PX, true);
+            let fit = f64::from(uw) * 0.96 / text::width(&spec.title, TITLE_PX, true);
             let px = TITLE_PX * fit.clamp(0.6, 1.0);
             let style = text::style(px, true).pos(Pos::new(HPos::Center, VPos::Top));
             // Centred over the plot, unless that would push it off the canvas.
-            let half = (text::width(&fig.title, px, true) / 2.0) as i32;
+            let half = (text::width(&spec.title, px, true) / 2.0) as i32;
             let cx = ((p0.l + p0.r) / 2)
                 .min(uw as i32 - half - 4 * S)
                 .max(half.min(uw as i32 / 2));
-            root.draw_text(&fig.title, &style, (cx, plan.title_top))
+            root.draw_text(&spec.title, &style, (cx, plan.title_top))
                 .map_err(backend)?;
         }
-        let last = fig.panels.len() - 1;
-        for (i, (panel, pp)) in fig.panels.iter().zip(&plan.panels).enumerate() {
-            let x_desc = (i == last).then_some(fig.x_desc.as_str());
-            draw_panel(&root, (uw, uh), &plan, panel, pp, x_desc)?;
+        let last = spec.panels.len() - 1;
+        for (i, (panel, pp)) in spec.panels.iter().zip(&plan.panels).enumerate() {
+            let x_desc = (i == last).then_some(spec.x_desc.as_str());
+            draw_panel(&root, (uw, uh), plan, panel, pp, x_desc)?;
         }
         root.present().map_err(backend)?;
     }
-    Ok(finish(svg, (width, height), (uw, uh)))
+    Ok(svg)
 }
 
 /// Draws one panel: grid and axes, curves, zero line, frame, annotations, legend.

@@ -386,11 +386,14 @@ impl HessenbergLu {
             y[k + 1] -= l * v;
         }
         for i in (0..n).rev() {
-            let mut v = y[i];
-            for j in i + 1..n {
-                v -= self.u[i * n + j] * y[j];
-            }
-            y[i] = v / self.u[i * n + i];
+            let row = &self.u[i * n..(i + 1) * n];
+            let v = y[i]
+                - row[i + 1..]
+                    .iter()
+                    .zip(&y[i + 1..])
+                    .map(|(&u, &yj)| u * yj)
+                    .sum::<C64>();
+            y[i] = v / row[i];
         }
     }
 }

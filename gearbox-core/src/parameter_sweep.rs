@@ -50,7 +50,7 @@ pub enum SweepError {
         /// Its value there.
         value: f64,
         /// What failed.
-        source: AnalysisError,
+        source: Box<AnalysisError>,
     },
 }
 
@@ -111,7 +111,7 @@ pub fn parameter_sweep<M: Model<N>, const N: usize>(
             total,
             param: param.to_string(),
             value,
-            source,
+            source: Box::new(source),
         };
         let rest = EquilibriumOptions::default();
         let eq = match guess {

@@ -5,7 +5,7 @@
 
 use thiserror::Error;
 
-use crate::params::ParamError;
+use crate::model::params::ParamError;
 
 /// Why an analysis (equilibrium, linearisation, transfer function, Bode, step metrics,
 /// modal analysis) could not produce a result.

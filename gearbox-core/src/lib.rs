@@ -45,98 +45,117 @@
 //! assert!((tf.dc_gain() - 1.0 / 200.0).abs() < 1e-15);
 //! ```
 
-pub mod block_solve;
-pub mod complementarity;
-pub mod constrained;
-pub mod derivatives;
-pub mod model;
-pub mod params;
-pub mod system;
-
-// Solvers.
-pub mod dopri5;
-pub mod dormand_prince;
-pub mod guards;
-pub mod hybrid;
-pub mod illinois;
-pub mod initial;
-pub mod lu;
-pub mod ode45;
-pub mod reference_problems;
-pub mod rodas;
-pub mod solver;
-pub mod switching;
-
-// Inputs.
-pub mod signal;
-
-// Linear analysis.
-pub mod bode;
-pub mod damp;
+// One folder per job (each `mod.rs` says what lives there).
 pub mod equilibrium;
 pub mod error;
-pub mod linear_step;
-pub mod linearize;
-pub mod linearize_mode;
-pub mod modal;
-pub mod polynomial;
+pub mod hybrid;
+pub mod linalg;
+pub mod linear;
+pub mod model;
+pub mod ode;
+pub mod roots;
+pub mod signal;
 pub mod step_metrics;
-pub mod transfer_function;
 pub mod verify;
 
-// --- solver re-exports (solver work adds here) ---
-pub use dopri5::{Dopri5Options, dopri5, dopri5_observed};
-pub use ode45::{Ode45Options, ode45, ode45_observed};
-pub use rodas::{RodasOptions, rodas, rodas_observed};
-pub use solver::{
+// The module paths of the flat layout before the folders, so that code written against
+// them (`gearbox_core::lu::Lu`, `gearbox::switching::natural_phase`,
+// `gearbox::verify::Compared`, ...) still compiles. Hidden: the folders are the documented
+// paths.
+#[doc(hidden)]
+pub use hybrid::{complementarity, constrained, switching};
+#[doc(hidden)]
+pub use linalg::{elimination as block_solve, lu};
+#[doc(hidden)]
+pub use linear::{bode, damp, linearize, modal, step_response as linear_step, transfer_function};
+#[doc(hidden)]
+pub use model::{derivatives, initial, params};
+#[doc(hidden)]
+pub use ode as solver;
+#[doc(hidden)]
+pub use ode::{dopri5, dormand_prince, ode45, reference_problems, rodas, system};
+#[doc(hidden)]
+pub use roots::illinois;
+/// Former `gearbox_core::linearize_mode`: the mode linearisation and the equilibria in a
+/// mode.
+#[doc(hidden)]
+pub mod linearize_mode {
+    pub use crate::equilibrium::{consistent_equilibrium, equilibrium_in_mode};
+    pub use crate::linear::linearize_mode::*;
+}
+
+/// Former `gearbox_core::polynomial`: polynomials and the eigenvalue routine behind their
+/// roots.
+#[doc(hidden)]
+pub mod polynomial {
+    pub use crate::linalg::eigenvalues::{ZERO_REL, balance, eigenvalues};
+    pub use crate::linear::polynomial::*;
+}
+
+// --- the model: trait, parameters, exact derivatives, initial states ---
+pub use model::derivatives::{
+    energy_residual, energy_residual_in, jacobian_u, jacobian_u_in, jacobian_x, jacobian_x_in,
+    output_row, rhs, sensitivity,
+};
+
+pub use model::initial::{InitialError, initial_state, initial_state_from};
+pub use model::params::{ParamError, ParamInfo, ParamKind, ParamSet};
+pub use model::{
+    Equations, MAX_SWITCHES, Model, Phase, Power, Spring, Structure, SwitchInfo, SwitchKind,
+    SwitchMode, SwitchValues, TrainInfo, VariantInfo, VariantVisitor,
+};
+
+// --- solvers ---
+pub use ode::dopri5::{Dopri5Options, dopri5, dopri5_observed};
+pub use ode::ode45::{Ode45Options, ode45, ode45_observed};
+pub use ode::rodas::{RodasOptions, rodas, rodas_observed};
+pub use ode::system::{FnSystem, OdeSystem, Plant};
+pub use ode::{
     DenseOutput, DenseStep, Interpolant, NoObserver, Solution, SolveError, Stats, StepControl,
     StepObserver,
 };
 
-// --- analysis re-exports (analysis work adds here) ---
-pub use bode::{Bode, Resonance, auto_grid, bode, log_grid};
-pub use damp::{PoleDamping, damp, dominant, dominant_by_report_method};
-pub use equilibrium::{Equilibrium, EquilibriumOptions, equilibrium, newton};
-pub use error::AnalysisError;
-pub use linear_step::{StepResponse, matlab_step_grid, report_step, step_response, zoh};
-pub use linearize::{StateSpace, linearize, linearize_at_equilibrium};
-pub use linearize_mode::{
-    ModeLinearization, consistent_equilibrium, describe as describe_mode, equilibrium_in_mode,
-    linearize_mode,
+// --- inputs ---
+pub use signal::{Signal, SignalError, Table};
+
+// --- switching and time ---
+pub use hybrid::complementarity::{ModeError, ModeOptions};
+pub use hybrid::switching::natural_mode;
+pub use hybrid::{
+    Event, EventKind, Method, SignalPlant, SimError, SimOptions, Trajectory, simulate,
 };
-pub use modal::{DampedMode, ModalAnalysis, Mode, Normalization, damped_modes, undamped_modes};
-pub use polynomial::{Polynomial, eigenvalues};
+
+// --- equilibria and linear analysis ---
+pub use equilibrium::{
+    Equilibrium, EquilibriumOptions, consistent_equilibrium, equilibrium, equilibrium_in_mode,
+    newton,
+};
+
+pub use error::AnalysisError;
+pub use linalg::eigenvalues::eigenvalues;
+pub use linear::bode::{Bode, Resonance, auto_grid, bode, log_grid};
+pub use linear::damp::{PoleDamping, damp, dominant, dominant_by_report_method};
+pub use linear::linearize::{StateSpace, linearize, linearize_at_equilibrium};
+pub use linear::linearize_mode::{ModeLinearization, describe as describe_mode, linearize_mode};
+pub use linear::modal::{
+    DampedMode, ModalAnalysis, Mode, Normalization, damped_modes, undamped_modes,
+};
+
+pub use linear::polynomial::Polynomial;
+pub use linear::step_response::{StepResponse, matlab_step_grid, report_step, step_response, zoh};
+pub use linear::transfer_function::TransferFunction;
+
+// --- step metrics ---
 pub use step_metrics::report as report_metrics;
 pub use step_metrics::{
     AccurateMetrics, AccurateOptions, Extremum, ReportMetrics, StepInfo, StepInfoOptions, accurate,
     accurate_with_slope, findpeaks, refine_grid, stepinfo,
 };
-pub use transfer_function::TransferFunction;
 
-// --- verify re-exports ---
+// --- checking hand derivations ---
 pub use verify::{
     EquationCheck, VerifyError, VerifyOptions, VerifyReport, verify_jacobian, verify_rhs,
 };
-
-pub use derivatives::{
-    energy_residual, energy_residual_in, jacobian_u, jacobian_u_in, jacobian_x, jacobian_x_in,
-    output_row, rhs, sensitivity,
-};
-pub use model::{
-    Equations, MAX_SWITCHES, Model, Phase, Power, Spring, Structure, SwitchInfo, SwitchKind,
-    SwitchMode, SwitchValues, TrainInfo, VariantInfo, VariantVisitor,
-};
-pub use params::{ParamError, ParamInfo, ParamKind, ParamSet};
-pub use signal::{Signal, SignalError, Table};
-
-// --- switching and time ---
-pub use complementarity::{ModeError, ModeOptions};
-pub use hybrid::{
-    Event, EventKind, Method, SignalPlant, SimError, SimOptions, Trajectory, simulate,
-};
-pub use initial::{InitialError, initial_state, initial_state_from};
-pub use switching::natural_mode;
-pub use system::{FnSystem, OdeSystem, Plant};
 
 #[doc(no_inline)]
 pub use nalgebra;
@@ -146,16 +165,18 @@ pub use num_dual;
 /// Paths the generated code uses. Not public API.
 #[doc(hidden)]
 pub mod __private {
-    pub use crate::block_solve::solve_spd;
-    pub use crate::constrained::constrained;
+    pub use crate::hybrid::constrained::constrained;
+    pub use crate::hybrid::switching::{
+        backlash_branch, natural_mode, natural_phase, switch_values_of,
+    };
+    pub use crate::linalg::elimination::solve_spd;
+    pub use crate::model::params::{
+        ParamError, ParamInfo, ParamKind, ParamSet, check_expression, check_param,
+    };
     pub use crate::model::{
         Equations, Model, Phase, Power, Spring, Structure, SwitchInfo, SwitchKind, SwitchMode,
         SwitchValues, TrainInfo, VariantInfo, VariantVisitor,
     };
-    pub use crate::params::{
-        ParamError, ParamInfo, ParamKind, ParamSet, check_expression, check_param,
-    };
-    pub use crate::switching::{backlash_branch, natural_mode, natural_phase, switch_values_of};
     pub use core::{
         clone::Clone, default::Default, fmt::Debug, marker::Copy, option::Option, result::Result,
         stringify,

@@ -1,0 +1,144 @@
+//! Damped Newton for `F(x) = 0` with an exact Jacobian, the iteration behind every
+//! equilibrium.
+//!
+//! Newton's iteration `x ← x + λ Δ`, `A(x) Δ = −f(x)`, with `A = ∂f/∂x` the exact dual-number
+//! Jacobian ([`crate::jacobian_x`]) and the step length `λ ∈ {1, ½, ¼, …}` chosen by
+//! backtracking until the Armijo condition on the residual norm holds:
+//! `‖f(x + λΔ)‖₂ ≤ (1 − 10⁻⁴ λ) ‖f(x)‖₂` (Dennis & Schnabel, *Numerical Methods for
+//! Unconstrained Optimization and Nonlinear Equations*, 1983, §6.3; the Newton direction is a
+//! descent direction of `½‖f‖²`). Near the root the full step is taken and convergence is
+//! quadratic.
+//!
+//! Stopping rule (either suffices):
+//! * the Newton step is small: `‖Δ‖∞ ≤ xtol · ‖x + Δ‖∞` (the full step is then taken, so the
+//!   returned point is one Newton step past that test, at rounding level), or
+//! * the residual is small: `‖f(x)‖∞ ≤ ftol`.
+//!
+//! Failure is typed: [`AnalysisError::NoConvergence`] (iteration cap, or the line search
+//! found no decrease in `max_halvings` halvings, which is what happens when `f` has no root
+//! nearby), [`AnalysisError::Singular`] (the Jacobian is singular to working precision at an
+//! iterate: try another initial guess, or the model has no isolated equilibrium, e.g. a free
+//! inertia driven by a constant torque).
+
+use nalgebra::{DMatrix, DVector, SMatrix, SVector};
+
+use super::{Equilibrium, EquilibriumOptions};
+use crate::error::{AnalysisError, check_finite};
+#[cfg(doc)]
+use crate::model::Model;
+
+/// Damped Newton for `F(x) = 0` given `fj(x) = (F(x), ∂F/∂x (x))`.
+///
+/// This is the iteration behind [`equilibrium`], exposed for systems that are not a
+/// [`Model`] (and for testing the iteration on functions with known roots or none).
+pub fn newton<const N: usize, FJ>(
+    mut fj: FJ,
+    opts: &EquilibriumOptions<N>,
+) -> Result<Equilibrium<N>, AnalysisError>
+where
+    FJ: FnMut(&SVector<f64, N>) -> (SVector<f64, N>, SMatrix<f64, N, N>),
+{
+    const CTX: &str = "equilibrium (Newton)";
+    check_finite(opts.x0.as_slice(), "x0", CTX)?;
+    for (name, v) in [("xtol", opts.xtol), ("ftol", opts.ftol)] {
+        if !(v >= 0.0 && v.is_finite()) {
+            return Err(AnalysisError::InvalidArgument {
+                name,
+                context: CTX,
+                reason: format!("must be finite and ≥ 0, got {v}"),
+            });
+        }
+    }
+    let mut x = opts.x0;
+    let (mut f, mut jac) = fj(&x);
+    check_finite(f.as_slice(), "f(x0)", CTX)?;
+    let mut iterations = 0;
+    loop {
+        let res = f.amax();
+        if res <= opts.ftol {
+            return Ok(Equilibrium {
+                x,
+                residual: res,
+                iterations,
+            });
+        }
+        if iterations >= opts.max_iter {
+            return Err(AnalysisError::NoConvergence {
+                iterations,
+                residual: res,
+                reason: "iteration cap reached",
+            });
+        }
+        iterations += 1;
+        let dx = solve(&jac, &(-f))?;
+        let x_full = x + dx;
+        if dx.amax() <= opts.xtol * x_full.amax() {
+            let (f_new, _) = fj(&x_full);
+            return Ok(Equilibrium {
+                x: x_full,
+                residual: f_new.amax(),
+                iterations,
+            });
+        }
+        // Backtracking line search on ‖f‖₂.
+        let norm0 = f.norm();
+        let mut lambda = 1.0;
+        let mut accepted = None;
+        for _ in 0..=opts.max_halvings {
+            let xt = x + dx * lambda;
+            let (ft, jt) = fj(&xt);
+            if ft.iter().all(|v| v.is_finite()) && ft.norm() <= (1.0 - 1e-4 * lambda) * norm0 {
+                accepted = Some((xt, ft, jt));
+                break;
+            }
+            lambda *= 0.5;
+        }
+        match accepted {
+            Some((xt, ft, jt)) => {
+                x = xt;
+                f = ft;
+                jac = jt;
+            }
+            None => {
+                return Err(AnalysisError::NoConvergence {
+                    iterations,
+                    residual: res,
+                    reason: "line search found no decrease of ‖f‖ along the Newton direction",
+                });
+            }
+        }
+    }
+}
+
+/// Solve `J Δ = r` by LU with partial pivoting; singular when a pivot is below
+/// `N · eps · max|pivot|`.
+fn solve<const N: usize>(
+    jac: &SMatrix<f64, N, N>,
+    r: &SVector<f64, N>,
+) -> Result<SVector<f64, N>, AnalysisError> {
+    let singular = |rcond: f64| AnalysisError::Singular {
+        what: "Jacobian ∂f/∂x",
+        context: "equilibrium (Newton step)",
+        rcond,
+    };
+    if jac.iter().any(|v| !v.is_finite()) {
+        return Err(singular(0.0));
+    }
+    // Dynamic storage: LU on a const-generic SMatrix needs `Const<N>: ToTypenum` bounds
+    // that would leak into every caller.
+    let lu = DMatrix::from_column_slice(N, N, jac.as_slice()).lu();
+    let u = lu.u();
+    let (mut lo, mut hi) = (f64::INFINITY, 0.0_f64);
+    for i in 0..N {
+        let d = u[(i, i)].abs();
+        lo = lo.min(d);
+        hi = hi.max(d);
+    }
+    let rcond = if hi > 0.0 { lo / hi } else { 0.0 };
+    if rcond <= N as f64 * f64::EPSILON {
+        return Err(singular(rcond));
+    }
+    let rhs = DVector::from_column_slice(r.as_slice());
+    let x = lu.solve(&rhs).ok_or_else(|| singular(0.0))?;
+    Ok(SVector::from_column_slice(x.as_slice()))
+}

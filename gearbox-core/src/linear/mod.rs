@@ -1,0 +1,19 @@
+//! Linear analysis at an operating point: the state-space model and what is read from it.
+//!
+//! * [`linearize`]: the state-space model `(A, B, C, D)` of a model at a point;
+//! * [`linearize_mode`]: the same in a mode of the switching elements, on its own states;
+//! * [`transfer_function`]: the SISO transfer function, its poles, zeros and DC gain;
+//! * [`polynomial`]: real polynomials in MATLAB's convention and their roots;
+//! * [`bode`]: frequency response and resonance peaks;
+//! * [`damp`]: natural frequency and damping ratio of poles, the dominant pole;
+//! * [`modal`]: undamped modes from the structure, damped modes from the poles;
+//! * [`step_response`]: step responses of the linear model, exact at the samples.
+
+pub mod bode;
+pub mod damp;
+pub mod linearize;
+pub mod linearize_mode;
+pub mod modal;
+pub mod polynomial;
+pub mod step_response;
+pub mod transfer_function;

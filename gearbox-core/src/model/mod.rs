@@ -1,0 +1,23 @@
+//! The model: what `gear_train!` generates and what is computed from it directly.
+//!
+//! * [`variant`]: the [`Model`] trait every generated variant implements, and its
+//!   [`Power`] balance;
+//! * [`switches`]: switching elements, their [`Phase`]s and the [`SwitchMode`] of a variant;
+//! * [`structure`]: the mass matrix and linear springs for modal analysis;
+//! * [`info`]: readable equations and the listings of trains and variants;
+//! * [`params`]: the generated parameter sets ([`ParamSet`](params::ParamSet)) and their validation;
+//! * [`derivatives`]: exact Jacobians and sensitivities through num-dual;
+//! * [`initial`]: initial states by name (`speed(BODY)`, `deflection(ELEMENT)`).
+
+pub mod derivatives;
+pub mod info;
+pub mod initial;
+pub mod params;
+pub mod structure;
+pub mod switches;
+pub mod variant;
+
+pub use info::{Equations, TrainInfo, VariantInfo, VariantVisitor};
+pub use structure::{Spring, Structure};
+pub use switches::{MAX_SWITCHES, Phase, SwitchInfo, SwitchKind, SwitchMode, SwitchValues};
+pub use variant::{Model, Power};

@@ -1,0 +1,646 @@
+//! A reproduction of MATLAB's `[t, y] = ode45(f, [t0 tf], y0)`: Dormand–Prince 5(4) with
+//! MATLAB's step control and its `Refine` output, operation for operation.
+//!
+//! # The algorithm (Shampine & Reichelt, "The MATLAB ODE Suite", SIAM J. Sci. Comput. 18(1),
+//! 1997; `ode45.m`, `odearguments.m`, `ntrp45split.m`)
+//!
+//! The pair is [`dormand_prince`](mod@crate::ode::dormand_prince) with local extrapolation and FSAL.
+//! With `threshold = AbsTol/RelTol` (componentwise, here a scalar):
+//!
+//! * `hmax = min(|tf − t0|, MaxStep)`, `MaxStep = 0.1|tf − t0|` by default;
+//!   `hmin = 16·eps(t)`, recomputed at every step.
+//! * **Initial step**: `h = min(hmax, |tf − t0|)`;
+//!   `rh = ‖f0 ./ max(|y0|, threshold)‖∞ / (0.8·RelTol^(1/5))`; if `h·rh > 1`, `h = 1/rh`;
+//!   `h = max(h, hmin)`.
+//! * Each step: `h = min(hmax, max(hmin, h))`; if `1.1·h ≥ |tf − t|` the step is stretched to
+//!   end exactly at `tf`. After computing the stages, `h` is "purified" to `(t + h) − t`.
+//! * **Error**: `err = |h|·‖(Σ eᵢkᵢ) ./ max(max(|y|, |y_new|), threshold)‖∞`; the step is
+//!   accepted when `err ≤ RelTol`.
+//! * **Rejection**: the first failure of a step sets
+//!   `h = max(hmin, h·max(0.1, 0.8(RelTol/err)^(1/5)))`, each further failure of the same step
+//!   `h = max(hmin, h/2)`; failing with `h ≤ hmin` stops the run
+//!   ([`SolveError::StepSizeTooSmall`]; MATLAB warns and returns what it has).
+//! * **Growth**, only after a step that did not fail:
+//!   `h = h / max(0.2, 1.25(err/RelTol)^(1/5))` (at most ×5).
+//! * **Output** with `Refine = 4`: after each accepted step `[t, t_new]` the points
+//!   `t + (t_new − t)·{1/4, 1/2, 3/4}` from the `ntrp45` continuous extension
+//!   ([`ODE45_BI`](crate::ode::dormand_prince::ODE45_BI)), then `t_new` itself; so
+//!   `points = 1 + 4·steps`.
+//!
+//! Each of these is written below with MATLAB's grouping of floating-point operations so that
+//! step counts and output agree with MATLAB's, not merely to within the tolerance.
+//!
+//! Departures, all on paths where MATLAB would return garbage or warn: a NaN or infinite
+//! stage stops the run with [`SolveError::NonFinite`] (MATLAB's `err > rtol` is false for
+//! NaN, so it would accept the step); a step-attempt cap [`Ode45Options::max_steps`] bounds
+//! the loop; `RelTol < 100·eps` is raised to `100·eps` as MATLAB does, silently.
+
+use nalgebra::SVector;
+
+use super::checks::{check_common, check_step_option};
+use super::dense_output::{DenseOutput, DenseStep, Interpolant};
+use super::dormand_prince;
+use super::error::SolveError;
+use super::observer::{NoObserver, StepObserver, observe, push_stop_point};
+use super::solution::{Solution, Stats};
+use super::step_control::all_finite;
+use super::stiffness::StiffnessTest;
+use super::system::OdeSystem;
+
+/// Options of [`ode45`]; [`Default`] and [`Ode45Options::matlab`] are MATLAB's `odeset`
+/// defaults.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Ode45Options {
+    /// Relative tolerance `RelTol`. Default `1e-3`.
+    pub rtol: f64,
+    /// Absolute tolerance `AbsTol` (scalar, all components). Default `1e-6`.
+    pub atol: f64,
+    /// `MaxStep`. Default `None`: `0.1·|tf − t0|`.
+    pub max_step: Option<f64>,
+    /// `InitialStep`. Default `None`: MATLAB's rule from `f(t0, y0)`.
+    pub initial_step: Option<f64>,
+    /// `Refine`: output points per step (the step end plus `refine − 1` interpolated points).
+    /// Default `4`; `0` is treated as `1`.
+    pub refine: usize,
+    /// Cap on step attempts (accepted plus rejected); reaching it is
+    /// [`SolveError::MaxSteps`]. Default `1_000_000` (MATLAB has no cap).
+    pub max_steps: usize,
+    /// Also return the `ntrp45` continuous extension as [`Solution::dense`]. Default `false`.
+    pub dense_output: bool,
+    /// Hairer's stiffness test (see `StiffnessTest` in `solver.rs`), every this many accepted
+    /// steps: a run whose step size is pinned to the stability boundary stops with
+    /// [`SolveError::LikelyStiff`] instead of crawling. MATLAB's ode45 has no such test; it
+    /// never changes an accepted step, so results are MATLAB's whenever it does not fire.
+    /// Default `Some(1000)`; `None` turns it off.
+    pub stiffness_check: Option<usize>,
+}
+
+impl Default for Ode45Options {
+    fn default() -> Self {
+        Self {
+            rtol: 1e-3,
+            atol: 1e-6,
+            max_step: None,
+            initial_step: None,
+            refine: 4,
+            max_steps: 1_000_000,
+            dense_output: false,
+            stiffness_check: Some(1000),
+        }
+    }
+}
+
+impl Ode45Options {
+    /// MATLAB's defaults (the same as [`Default`]).
+    pub fn matlab() -> Self {
+        Self::default()
+    }
+}
+
+/// MATLAB's `eps(t)`: the distance from `|t|` to the next larger double
+/// (`eps(0)` is the smallest subnormal, `eps(1) = 2⁻⁵²`).
+pub fn matlab_eps(t: f64) -> f64 {
+    let a = t.abs();
+    if !a.is_finite() {
+        return f64::NAN;
+    }
+    f64::from_bits(a.to_bits() + 1) - a
+}
+
+/// `‖v ./ w‖∞`, propagating NaN (unlike `f64::max`), as MATLAB's `norm(·, inf)` does.
+fn inf_norm_weighted<const N: usize>(v: &SVector<f64, N>, w: impl Fn(usize) -> f64) -> f64 {
+    let mut m = 0.0_f64;
+    for i in 0..N {
+        let r = (v[i] / w(i)).abs();
+        if r.is_nan() {
+            return f64::NAN;
+        }
+        if r > m {
+            m = r;
+        }
+    }
+    m
+}
+
+/// Integrate `ẋ = f(t, x)` from `t0` to `tf` (either direction) as MATLAB's `ode45` does.
+///
+/// Returns the refined output (`refine` points per step) with the statistics MATLAB prints
+/// with `Stats = 'on'`: `steps` (successful steps), `rejected` (failed attempts) and
+/// `rhs_evals` (function evaluations, `1 + 6·attempts`).
+///
+/// # Errors
+/// [`SolveError::InvalidInput`] for a non-finite or empty span, a non-finite `x0`, or
+/// tolerances or step options that are not positive and finite;
+/// [`SolveError::NonFinite`] if a stage becomes NaN or infinite;
+/// [`SolveError::StepSizeTooSmall`] where MATLAB warns "Unable to meet integration
+/// tolerances without reducing the step size below the smallest value allowed";
+/// [`SolveError::MaxSteps`] when [`Ode45Options::max_steps`] attempts did not reach `tf`.
+#[inline]
+pub fn ode45<S: OdeSystem<N>, const N: usize>(
+    sys: &S,
+    t0: f64,
+    tf: f64,
+    x0: SVector<f64, N>,
+    opts: &Ode45Options,
+) -> Result<Solution<N>, SolveError> {
+    ode45_observed(sys, t0, tf, x0, opts, &mut NoObserver)
+}
+
+/// [`ode45`] showing every accepted step's `ntrp45` interpolant to `observer`, which may end
+/// the run inside the step ([`StepControl::Stop`](crate::ode::StepControl::Stop)).
+///
+/// While the observer continues, the result is exactly [`ode45`]'s. When it stops at `t*`,
+/// the solution ends there ([`Solution::stopped`] is `Some(t*)`): the step's `Refine` points
+/// up to `t*` are kept, those after it dropped, `(t*, x(t*))` is the last output point (from
+/// the interpolant, or the step's end state if `t*` is the step's end), and the dense output,
+/// if asked for, ends at `t*`. The step cut short counts in [`Stats::steps`].
+///
+/// # Errors
+/// As [`ode45`]; also [`SolveError::InvalidInput`] if the observer stops at `t = NaN`.
+pub fn ode45_observed<S: OdeSystem<N>, O: StepObserver<N>, const N: usize>(
+    sys: &S,
+    t0: f64,
+    tf: f64,
+    x0: SVector<f64, N>,
+    opts: &Ode45Options,
+    observer: &mut O,
+) -> Result<Solution<N>, SolveError> {
+    check_common(t0, tf, &x0, opts.rtol, opts.atol, opts.max_steps)?;
+    check_step_option("max_step", opts.max_step)?;
+    check_step_option("initial_step", opts.initial_step)?;
+
+    /* odearguments.m */
+    let tdir = (tf - t0).signum();
+    let rtol = opts.rtol.max(100.0 * f64::EPSILON);
+    let threshold = opts.atol / rtol;
+    let htspan = (tf - t0).abs();
+    let safehmax = 16.0 * f64::EPSILON * t0.abs().max(tf.abs());
+    let default_hmax = (0.1 * (tf - t0).abs()).max(safehmax);
+    let hmax = (tf - t0)
+        .abs()
+        .min(opts.max_step.unwrap_or(default_hmax).abs());
+    let refine = opts.refine.max(1);
+
+    let mut stats = Stats::default();
+    let f0 = sys.rhs(t0, &x0);
+    stats.rhs_evals += 1;
+    if !all_finite(&f0) {
+        return Err(SolveError::NonFinite { t: t0, steps: 0 });
+    }
+
+    let mut t = t0;
+    let mut y = x0;
+    // Room for a typical run (the report's take 61–89 steps) without regrowing.
+    let cap = 1 + refine * 128;
+    let mut tout = Vec::with_capacity(cap);
+    let mut yout = Vec::with_capacity(cap);
+    tout.push(t0);
+    yout.push(x0);
+    let mut dense = opts.dense_output.then(DenseOutput::for_run);
+
+    /* Initial step. */
+    let pow = 1.0 / 5.0;
+    let mut hmin = 16.0 * matlab_eps(t);
+    let mut absh = match opts.initial_step {
+        None => {
+            let mut absh = hmax.min(htspan);
+            let rh = inf_norm_weighted(&f0, |i| y[i].abs().max(threshold)) / (0.8 * rtol.powf(pow));
+            if absh * rh > 1.0 {
+                absh = 1.0 / rh;
+            }
+            absh.max(hmin)
+        }
+        Some(htry) => hmax.min(hmin.max(htry)),
+    };
+    let mut f1 = f0;
+    let mut stiffness = opts.stiffness_check.map(StiffnessTest::new);
+    let stopped;
+
+    /* The main loop. */
+    let mut done = false;
+    loop {
+        hmin = 16.0 * matlab_eps(t);
+        absh = hmax.min(hmin.max(absh));
+        let mut h = tdir * absh;
+        // Stretch the step if within 10% of tf − t.
+        if 1.1 * absh >= (tf - t).abs() {
+            h = tf - t;
+            absh = h.abs();
+            done = true;
+        }
+
+        // Advance one step.
+        let mut nofailed = true;
+        let (tnew, h, trial, err) = loop {
+            if stats.steps + stats.rejected >= opts.max_steps {
+                return Err(SolveError::MaxSteps {
+                    t,
+                    steps: stats.steps + stats.rejected,
+                });
+            }
+            let h_stage = h;
+            let tnew = if done { tf } else { t + h_stage };
+            let h_pure = tnew - t; // purify h
+            let trial = dormand_prince::step(sys, t, &y, &f1, h_stage, h_pure, tnew);
+            stats.rhs_evals += 6;
+
+            let fe = trial.error_sum();
+            let err = absh
+                * inf_norm_weighted(&fe, |i| y[i].abs().max(trial.y_new[i].abs()).max(threshold));
+            if !err.is_finite() || !all_finite(&trial.y_new) || !all_finite(&trial.k[6]) {
+                return Err(SolveError::NonFinite {
+                    t,
+                    steps: stats.steps,
+                });
+            }
+
+            if err > rtol {
+                // Failed step.
+                stats.rejected += 1;
+                if absh <= hmin {
+                    return Err(SolveError::StepSizeTooSmall { t, h: absh });
+                }
+                if nofailed {
+                    nofailed = false;
+                    absh = hmin.max(absh * 0.1_f64.max(0.8 * (rtol / err).powf(pow)));
+                } else {
+                    absh = hmin.max(0.5 * absh);
+                }
+                h = tdir * absh;
+                done = false;
+            } else {
+                break (tnew, h_pure, trial, err);
+            }
+        };
+        stats.steps += 1;
+        if let Some(test) = stiffness.as_mut()
+            && test.stiff_after(stats.steps, h, &trial)
+        {
+            return Err(SolveError::LikelyStiff {
+                t,
+                steps: stats.steps,
+            });
+        }
+
+        let mut piece = (dense.is_some() || O::WANTS_STEPS).then(|| {
+            DenseStep::new(t, h, Interpolant::Ode45, trial.ode45_coefficients(&y)).ending_at(tnew)
+        });
+        let stop = observe(observer, piece.as_ref())?;
+
+        /* Output: refine − 1 interpolated points, then the step end (up to a stop). */
+        for j in 1..refine {
+            let tref = t + (tnew - t) * (j as f64 / refine as f64);
+            if stop.is_some_and(|ts| (tref - ts) * tdir > 0.0) {
+                break;
+            }
+            // The same s as DenseStep::eval: MATLAB's (tinterp − t)/h.
+            let w = dormand_prince::ode45_weights((tref - t) / h);
+            tout.push(tref);
+            yout.push(dormand_prince::ode45_interpolate(&y, h, &w, &trial.k));
+        }
+        if let Some(ts) = stop
+            && ts != tnew
+            && let Some(p) = piece.take()
+        {
+            let p = p.ending_at(ts);
+            push_stop_point(&mut tout, &mut yout, ts, &p.eval(ts));
+            if let Some(d) = dense.as_mut() {
+                d.push(p);
+            }
+            stopped = stop;
+            break;
+        }
+        tout.push(tnew);
+        yout.push(trial.y_new);
+        if let (Some(d), Some(p)) = (dense.as_mut(), piece) {
+            d.push(p);
+        }
+
+        if done || stop.is_some() {
+            stopped = stop;
+            break;
+        }
+
+        // If there were no failures compute a new h (absh may shrink by 0.8, err may be 0).
+        if nofailed {
+            let temp = 1.25 * (err / rtol).powf(pow);
+            if temp > 0.2 {
+                absh /= temp;
+            } else {
+                absh *= 5.0;
+            }
+        }
+
+        t = tnew;
+        y = trial.y_new;
+        f1 = trial.k[6];
+    }
+
+    stats.points = tout.len();
+    Ok(Solution {
+        t: tout,
+        x: yout,
+        stats,
+        dense,
+        stopped,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::FnSystem;
+    use nalgebra::{SMatrix, Vector1, Vector2, Vector3};
+
+    /// The report's rigid tiltrotor, equations (20)–(22), written as Listing 1's
+    /// `nonlinear_model` (same grouping of operations).
+    fn tiltrotor(tm: f64) -> impl OdeSystem<3> {
+        let (j1, j2, j3, k1, b1, r2, r3, beta) = (2.0, 1.0, 0.5, 1000.0, 10.0, 0.5, 0.25, 5.0);
+        FnSystem {
+            f: move |_t: f64, q: &Vector3<f64>| {
+                let (q1, q2, q3) = (q[0], q[1], q[2]);
+                let t_nld = 1.5 * q3 + beta * (q3 * q3 * q3);
+                let den = j2 * r3 * r3 + j3 * r2 * r2;
+                Vector3::new(
+                    (1.0 / j1) * (tm - k1 * q2 - b1 * q1),
+                    q1 - r3 / r2 * q3,
+                    (k1 * r2 * r3 / den) * q2 - (r2 * r2 / den) * t_nld,
+                )
+            },
+            jac: |_t: f64, _q: &Vector3<f64>| SMatrix::<f64, 3, 3>::zeros(),
+        }
+    }
+
+    /// The report's `compute_metrics` (Listing 1): steady = mean of the last 11 samples,
+    /// overshoot = max − steady, period = mean spacing of MATLAB-`findpeaks` peaks (strict
+    /// local maxima, endpoints excluded, a plateau counted at its first sample).
+    fn report_metrics(t: &[f64], y: &[f64]) -> (f64, f64, f64) {
+        let n = y.len();
+        let steady = y[n - 11..].iter().sum::<f64>() / 11.0;
+        let max = y.iter().cloned().fold(f64::NEG_INFINITY, f64::max);
+        let mut locs = Vec::new();
+        let mut i = 1;
+        while i + 1 < n {
+            if y[i] > y[i - 1] {
+                let mut j = i + 1;
+                while j < n && y[j] == y[i] {
+                    j += 1;
+                }
+                if j < n && y[j] < y[i] {
+                    locs.push(t[i]);
+                }
+                i = j;
+            } else {
+                i += 1;
+            }
+        }
+        let period = if locs.len() > 1 {
+            locs.windows(2).map(|w| w[1] - w[0]).sum::<f64>() / (locs.len() - 1) as f64
+        } else {
+            f64::NAN
+        };
+        (steady, max - steady, period)
+    }
+
+    /// Rounds like MATLAB's `%.5f`.
+    fn five(x: f64) -> String {
+        format!("{x:.5}")
+    }
+
+    #[test]
+    fn matlab_eps_matches_known_values() {
+        // eps(1) = 2^-52, eps(0) = 2^-1074, eps(5) = 2^-50 (5 is in [4, 8)).
+        assert_eq!(matlab_eps(1.0), f64::EPSILON);
+        assert_eq!(matlab_eps(0.0), f64::from_bits(1));
+        assert_eq!(matlab_eps(5.0), 2f64.powi(-50));
+        assert_eq!(matlab_eps(-5.0), 2f64.powi(-50));
+        assert!(matlab_eps(f64::INFINITY).is_nan());
+    }
+
+    #[test]
+    fn tiltrotor_tm2_matches_report_table2_and_pinned_stats() {
+        let sol = ode45(
+            &tiltrotor(2.0),
+            0.0,
+            5.0,
+            Vector3::zeros(),
+            &Ode45Options::matlab(),
+        )
+        .unwrap();
+        // Pinned against MATLAB ode45 (defaults) on the report's model.
+        assert_eq!(sol.stats.steps, 89);
+        assert_eq!(sol.stats.rejected, 13);
+        assert_eq!(sol.stats.points, 357);
+        assert_eq!(sol.t.len(), 1 + 4 * sol.stats.steps);
+        assert_eq!(sol.stats.rhs_evals, 1 + 6 * (89 + 13));
+        assert_eq!(*sol.t.last().unwrap(), 5.0);
+        let (s, o, p) = report_metrics(&sol.t, &sol.component(1));
+        // Report, Table 2, column Tm = 2 N·m.
+        assert_eq!(
+            (five(s), five(o), five(p)),
+            ("0.00083".into(), "0.00122".into(), "0.21635".into())
+        );
+    }
+
+    #[test]
+    fn tiltrotor_tm30_matches_report_table2_and_pinned_stats() {
+        let sol = ode45(
+            &tiltrotor(30.0),
+            0.0,
+            5.0,
+            Vector3::zeros(),
+            &Ode45Options::matlab(),
+        )
+        .unwrap();
+        assert_eq!(sol.stats.steps, 61);
+        assert_eq!(sol.stats.rejected, 0);
+        assert_eq!(sol.stats.points, 245);
+        let (s, o, p) = report_metrics(&sol.t, &sol.component(1));
+        // Report, Table 2, column Tm = 30 N·m.
+        assert_eq!(
+            (five(s), five(o), five(p)),
+            ("0.02371".into(), "0.00771".into(), "0.21886".into())
+        );
+    }
+
+    fn decay() -> impl OdeSystem<1> {
+        FnSystem {
+            f: |_t: f64, y: &Vector1<f64>| -*y,
+            jac: |_t: f64, _y: &Vector1<f64>| SMatrix::<f64, 1, 1>::new(-1.0),
+        }
+    }
+
+    fn oscillator() -> impl OdeSystem<2> {
+        FnSystem {
+            f: |_t: f64, y: &Vector2<f64>| Vector2::new(y[1], -y[0]),
+            jac: |_t: f64, _y: &Vector2<f64>| SMatrix::<f64, 2, 2>::new(0.0, 1.0, -1.0, 0.0),
+        }
+    }
+
+    #[test]
+    fn exponential_decay_within_tolerance_at_every_output_point() {
+        for (rtol, atol, bound) in [
+            (1e-3, 1e-6, 2e-4),
+            (1e-6, 1e-9, 3e-7),
+            (1e-10, 1e-13, 3e-11),
+        ] {
+            let opts = Ode45Options {
+                rtol,
+                atol,
+                ..Default::default()
+            };
+            let sol = ode45(&decay(), 0.0, 5.0, Vector1::new(1.0), &opts).unwrap();
+            assert_eq!(sol.stats.points, 1 + 4 * sol.stats.steps);
+            for (t, x) in sol.t.iter().zip(&sol.x) {
+                let err = (x[0] - (-t).exp()).abs();
+                assert!(
+                    err <= bound,
+                    "rtol {rtol}: |y({t}) − e^-t| = {err:e} > {bound:e}"
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn harmonic_oscillator_conserves_phase_and_amplitude() {
+        // x = cos t, v = −sin t over five periods.
+        let tf = 10.0 * std::f64::consts::PI;
+        let opts = Ode45Options {
+            rtol: 1e-8,
+            atol: 1e-10,
+            ..Default::default()
+        };
+        let sol = ode45(&oscillator(), 0.0, tf, Vector2::new(1.0, 0.0), &opts).unwrap();
+        let mut worst = 0.0_f64;
+        for (t, x) in sol.t.iter().zip(&sol.x) {
+            worst = worst
+                .max((x[0] - t.cos()).abs())
+                .max((x[1] + t.sin()).abs());
+        }
+        assert!(worst < 1e-6, "max error {worst:e}");
+        // Default tolerances still keep the amplitude within a few RelTol.
+        let sol = ode45(
+            &oscillator(),
+            0.0,
+            tf,
+            Vector2::new(1.0, 0.0),
+            &Ode45Options::default(),
+        )
+        .unwrap();
+        let x = sol.last().unwrap();
+        assert!((x[0] - 1.0).abs() < 2e-2 && x[1].abs() < 2e-2, "{x:?}");
+    }
+
+    #[test]
+    fn backward_integration_and_refine_one() {
+        // From y(1) = e^-1 back to t = 0 must give 1.
+        let opts = Ode45Options {
+            rtol: 1e-9,
+            atol: 1e-12,
+            refine: 1,
+            ..Default::default()
+        };
+        let sol = ode45(&decay(), 1.0, 0.0, Vector1::new((-1.0f64).exp()), &opts).unwrap();
+        assert_eq!(sol.stats.points, sol.stats.steps + 1);
+        assert_eq!(*sol.t.last().unwrap(), 0.0);
+        assert!(sol.t.windows(2).all(|w| w[1] < w[0]));
+        assert!((sol.last().unwrap()[0] - 1.0).abs() < 1e-8);
+    }
+
+    #[test]
+    fn dense_output_reproduces_refined_points() {
+        let opts = Ode45Options {
+            dense_output: true,
+            ..Default::default()
+        };
+        let sol = ode45(&tiltrotor(2.0), 0.0, 5.0, Vector3::zeros(), &opts).unwrap();
+        let dense = sol.dense.as_ref().unwrap();
+        assert_eq!(dense.len(), sol.stats.steps);
+        for (t, x) in sol.t.iter().zip(&sol.x) {
+            let d = dense.eval(*t).unwrap();
+            assert!((d - x).amax() <= 1e-15 * (1.0 + x.amax()), "t = {t}");
+        }
+        assert!(dense.eval(5.0 + 1e-9).is_none());
+    }
+
+    #[test]
+    fn errors_are_reported_with_context() {
+        let opts = Ode45Options::default();
+        // NaN right-hand side.
+        let nan = FnSystem {
+            f: |t: f64, y: &Vector1<f64>| if t > 0.5 { Vector1::new(f64::NAN) } else { -*y },
+            jac: |_t: f64, _y: &Vector1<f64>| SMatrix::<f64, 1, 1>::zeros(),
+        };
+        match ode45(&nan, 0.0, 1.0, Vector1::new(1.0), &opts) {
+            Err(SolveError::NonFinite { t, .. }) => assert!(t <= 0.5 + 1e-12 && t > 0.0),
+            other => panic!("expected NonFinite, got {other:?}"),
+        }
+        // Step cap.
+        let capped = Ode45Options {
+            max_steps: 5,
+            ..Default::default()
+        };
+        assert!(matches!(
+            ode45(&tiltrotor(2.0), 0.0, 5.0, Vector3::zeros(), &capped),
+            Err(SolveError::MaxSteps { steps: 5, .. })
+        ));
+        // y' = y², y(0) = 1 blows up at t = 1: MATLAB's "unable to meet integration
+        // tolerances without reducing the step size below the smallest value allowed".
+        let blowup = FnSystem {
+            f: |_t: f64, y: &Vector1<f64>| Vector1::new(y[0] * y[0]),
+            jac: |_t: f64, y: &Vector1<f64>| SMatrix::<f64, 1, 1>::new(2.0 * y[0]),
+        };
+        match ode45(&blowup, 0.0, 2.0, Vector1::new(1.0), &opts) {
+            Err(SolveError::StepSizeTooSmall { t, h }) => {
+                assert!((t - 1.0).abs() < 1e-3, "t = {t}");
+                assert!(h <= 16.0 * matlab_eps(t) * 1.0001);
+            }
+            other => panic!("expected StepSizeTooSmall, got {other:?}"),
+        }
+        // Invalid input.
+        for (t0, tf, o) in [
+            (0.0, 0.0, Ode45Options::default()),
+            (0.0, f64::INFINITY, Ode45Options::default()),
+            (
+                0.0,
+                1.0,
+                Ode45Options {
+                    rtol: 0.0,
+                    ..Default::default()
+                },
+            ),
+            (
+                0.0,
+                1.0,
+                Ode45Options {
+                    atol: -1e-6,
+                    ..Default::default()
+                },
+            ),
+            (
+                0.0,
+                1.0,
+                Ode45Options {
+                    max_step: Some(0.0),
+                    ..Default::default()
+                },
+            ),
+            (
+                0.0,
+                1.0,
+                Ode45Options {
+                    initial_step: Some(f64::NAN),
+                    ..Default::default()
+                },
+            ),
+        ] {
+            let r = ode45(&decay(), t0, tf, Vector1::new(1.0), &o);
+            assert!(
+                matches!(r, Err(SolveError::InvalidInput { .. })),
+                "{t0} {tf} {o:?}: {r:?}"
+            );
+        }
+        let r = ode45(&decay(), 0.0, 1.0, Vector1::new(f64::NAN), &opts);
+        assert!(matches!(r, Err(SolveError::InvalidInput { .. })));
+    }
+}

@@ -1,0 +1,61 @@
+//! The report's step metrics, exactly as its MATLAB `compute_metrics` (see the
+//! [module documentation](super)).
+
+use super::check_samples;
+use super::findpeaks::findpeaks;
+use crate::error::AnalysisError;
+
+/// The report's metrics (see the module documentation).
+#[derive(Clone, Debug, PartialEq)]
+pub struct ReportMetrics {
+    /// `mean(response(end-10:end))`: the mean of the last 11 samples.
+    pub steady_state: f64,
+    /// `max(response) − steady_state` (same unit as the response).
+    pub overshoot: f64,
+    /// `mean(diff(location))` of the findpeaks peaks, NaN with fewer than 2 peaks (s).
+    pub period: f64,
+    /// Times of the findpeaks peaks (s).
+    pub peak_times: Vec<f64>,
+    /// Values at the findpeaks peaks.
+    pub peak_values: Vec<f64>,
+}
+
+/// The report's `compute_metrics` on samples `(t, y)` (see the module documentation).
+///
+/// Errors: [`AnalysisError::InvalidArgument`] with fewer than 11 samples (`response(end-10:end)`
+/// would fail in MATLAB) or times that do not increase; [`AnalysisError::Dimension`],
+/// [`AnalysisError::NonFinite`].
+pub fn report(t: &[f64], y: &[f64]) -> Result<ReportMetrics, AnalysisError> {
+    const CTX: &str = "report step metrics";
+    check_samples(t, y, CTX)?;
+    if y.len() < 11 {
+        return Err(AnalysisError::InvalidArgument {
+            name: "y",
+            context: CTX,
+            reason: format!(
+                "needs at least 11 samples (mean of the last 11), got {}",
+                y.len()
+            ),
+        });
+    }
+    let tail = &y[y.len() - 11..];
+    let steady_state = tail.iter().sum::<f64>() / 11.0;
+    let max = y.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    let peaks = findpeaks(y);
+    let peak_times: Vec<f64> = peaks.iter().map(|&i| t[i]).collect();
+    let peak_values: Vec<f64> = peaks.iter().map(|&i| y[i]).collect();
+    let period = if peak_times.len() > 1 {
+        // mean(diff(location)), summed as MATLAB does (not telescoped).
+        let d: Vec<f64> = peak_times.windows(2).map(|w| w[1] - w[0]).collect();
+        d.iter().sum::<f64>() / d.len() as f64
+    } else {
+        f64::NAN
+    };
+    Ok(ReportMetrics {
+        steady_state,
+        overshoot: max - steady_state,
+        period,
+        peak_times,
+        peak_values,
+    })
+}

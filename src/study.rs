@@ -1,5 +1,5 @@
 //! The report's study (Sections 4–6) reproduced with the report-compatible methods, and
-//! the corrected analysis beside it (DESIGN §5).
+//! the corrected analysis beside it.
 //!
 //! Report-compatible: `ode45` with MATLAB's defaults from rest, the report's
 //! `compute_metrics` (mean of the last 11 samples, max − steady, mean `findpeaks` spacing),

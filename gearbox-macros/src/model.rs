@@ -85,7 +85,8 @@ pub struct Law {
     pub body: Expr,
 }
 
-/// A force element as DESIGN §3 defines it: a direction over body angles and a law.
+/// A force element: a direction over body angles (the rate of its deflection is the direction
+/// times the body speeds) and a law of that deflection and its rate.
 #[derive(Clone)]
 pub struct Element {
     pub name: String,

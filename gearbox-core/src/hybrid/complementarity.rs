@@ -1,4 +1,4 @@
-//! The mode of the switching elements (DESIGN §9.3): which elements are stuck, which slide
+//! The mode of the switching elements: which elements are stuck, which slide
 //! and which way, decided together, and the guards that end a mode.
 //!
 //! A clutch at zero slip may stay stuck (its constraint torque inside the static band), or

@@ -1,6 +1,6 @@
 //! The accelerations of a mode with stuck elements: `M a = F − Hᵀλ` with `G a = 0` for the
-//! rows of the stuck elements (DESIGN §9.3), generic over the dual type so that the
-//! Jacobian of a mode is exact. `G` is the rows of the stuck elements' slips; `H` is the
+//! rows of the stuck elements, whose torques are the multipliers `λ` of their constraints,
+//! generic over the dual type so that the Jacobian of a mode is exact. `G` is the rows of the stuck elements' slips; `H` is the
 //! same but where a lossy mesh passes a torque on with its efficiency (`H = G` otherwise).
 //!
 //! By the Schur complement (the "Delassus" matrix of contact mechanics; Pfeiffer & Glocker,
@@ -13,46 +13,10 @@
 
 use num_dual::DualNum;
 
+use crate::linalg::elimination::{lu_in_place, lu_solve};
+
 /// Relative size of a pivot of `W M⁻¹ Wᵀ` below which its row counts as dependent.
 const DEPENDENT: f64 = 1e-12;
-
-/// Factor `m` in place (`m = L U`, no pivoting, `L` unit lower) for repeated solves.
-#[allow(clippy::needless_range_loop)] // rows r > c of a matrix whose row c is read
-fn factor<D: DualNum<Primitive = f64> + Copy, const S: usize>(m: &mut [[D; S]; S]) {
-    for c in 0..S {
-        let pivot = m[c][c];
-        let row_c = m[c];
-        for r in c + 1..S {
-            let l = m[r][c] / pivot;
-            m[r][c] = l;
-            for (x, &v) in m[r].iter_mut().zip(&row_c).skip(c + 1) {
-                *x -= l * v;
-            }
-        }
-    }
-}
-
-/// Solve with a factored matrix.
-fn solve<D: DualNum<Primitive = f64> + Copy, const S: usize>(
-    lu: &[[D; S]; S],
-    b: [D; S],
-) -> [D; S] {
-    let mut y = b;
-    for r in 0..S {
-        for c in 0..r {
-            let v = lu[r][c] * y[c];
-            y[r] -= v;
-        }
-    }
-    for r in (0..S).rev() {
-        for c in r + 1..S {
-            let v = lu[r][c] * y[c];
-            y[r] -= v;
-        }
-        y[r] /= lu[r][r];
-    }
-    y
-}
 
 fn dot<D: DualNum<Primitive = f64> + Copy, const S: usize>(a: &[D; S], b: &[D; S]) -> D {
     let mut s = D::from(0.0);
@@ -73,13 +37,13 @@ pub fn constrained<D: DualNum<Primitive = f64> + Copy, const S: usize, const C: 
 ) -> ([D; S], [D; C]) {
     let w = g;
     let mut lu = mass;
-    factor(&mut lu);
-    let a0 = solve(&lu, force);
+    lu_in_place(&mut lu);
+    let a0 = lu_solve(&lu, force);
     let zero = D::from(0.0);
     let mut y = [[zero; S]; C];
     for c in 0..C {
         if active[c] {
-            y[c] = solve(&lu, h[c]);
+            y[c] = lu_solve(&lu, h[c]);
         }
     }
     // The Delassus system over the active rows, with partial pivoting.

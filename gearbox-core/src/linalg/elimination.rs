@@ -1,11 +1,16 @@
-//! The linear solve the generated code uses for a constraint block with more than three
-//! degrees of freedom: `M ν̇ = F` with `M` symmetric positive definite (the block's mass
-//! matrix `TᵀJT`), generic over the dual type so that Jacobians stay exact.
+//! Gaussian elimination without pivoting on small arrays of dual numbers, generic over the
+//! dual type so that Jacobians through the solves stay exact. Without pivoting it is stable
+//! for a symmetric positive definite matrix (its pivots are the `dᵢ` of `M = L D Lᵀ`, all
+//! positive; Golub & Van Loan, *Matrix Computations*, 4th ed., §4.2), which every matrix
+//! here is: a mass matrix.
 //!
-//! Gaussian elimination without pivoting, which is stable for a symmetric positive definite
-//! matrix (its pivots are the `dᵢ` of `M = L D Lᵀ`, all positive; Golub & Van Loan,
-//! *Matrix Computations*, 4th ed., §4.2). Blocks of one to three degrees of freedom are
-//! solved in closed form by the generated code itself.
+//! * [`solve_spd`]: one solve, the one the generated code uses for a constraint block with
+//!   more than three degrees of freedom, `M ν̇ = F` with `M` the block's mass matrix `TᵀJT`
+//!   (blocks of one to three degrees of freedom are solved in closed form by the generated
+//!   code itself);
+//! * `lu_in_place` and `lu_solve`: the same elimination kept as factors, for the several
+//!   solves with the mass matrix of a mode with stuck elements
+//!   ([`constrained`](crate::hybrid::constrained)).
 
 use num_dual::DualNum;
 
@@ -35,6 +40,45 @@ pub fn solve_spd<D: DualNum<Primitive = f64> + Copy, const K: usize>(
         x[c] = s / m[c][c];
     }
     x
+}
+
+/// Factor `m` in place, `m = L U` without pivoting (`L` unit lower, stored below the
+/// diagonal), for repeated solves with [`lu_solve`].
+#[allow(clippy::needless_range_loop)] // rows r > c of a matrix whose row c is read
+pub(crate) fn lu_in_place<D: DualNum<Primitive = f64> + Copy, const S: usize>(m: &mut [[D; S]; S]) {
+    for c in 0..S {
+        let pivot = m[c][c];
+        let row_c = m[c];
+        for r in c + 1..S {
+            let l = m[r][c] / pivot;
+            m[r][c] = l;
+            for (x, &v) in m[r].iter_mut().zip(&row_c).skip(c + 1) {
+                *x -= l * v;
+            }
+        }
+    }
+}
+
+/// Solve `m·x = b` with `lu` the factors of [`lu_in_place`]`(m)`.
+pub(crate) fn lu_solve<D: DualNum<Primitive = f64> + Copy, const S: usize>(
+    lu: &[[D; S]; S],
+    b: [D; S],
+) -> [D; S] {
+    let mut y = b;
+    for r in 0..S {
+        for c in 0..r {
+            let v = lu[r][c] * y[c];
+            y[r] -= v;
+        }
+    }
+    for r in (0..S).rev() {
+        for c in r + 1..S {
+            let v = lu[r][c] * y[c];
+            y[r] -= v;
+        }
+        y[r] /= lu[r][r];
+    }
+    y
 }
 
 #[cfg(test)]

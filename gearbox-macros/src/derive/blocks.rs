@@ -1,10 +1,10 @@
-//! Constraint blocks (DESIGN §9.1): bodies joined by constraint rows `Σ gᵢ Ωᵢ = 0` form a
-//! block; its degrees of freedom are the body count less the rows' rank; its coordinates are
-//! the speeds of the bodies the variant's state list names, completed greedily in body order
-//! (declared bodies before generated ones); every member's speed is then a combination of
-//! the coordinates, `Ω = T ν`, by elimination in the order the user reads: a row with one
-//! unknown speed is solved first (a gear pair: `ρ = r_a/r_b`), rows left with several
-//! unknowns by Gaussian elimination.
+//! Constraint blocks (grammar.md, *What the macro derives*, **Blocks**): bodies joined by
+//! constraint rows `Σ gᵢ Ωᵢ = 0` form a block; its degrees of freedom are the body count
+//! less the rows' rank; its coordinates are the speeds of the bodies the variant's state
+//! list names, completed greedily in body order (declared bodies before generated ones);
+//! every member's speed is then a combination of the coordinates, `Ω = T ν`, by elimination
+//! in the order the user reads: a row with one unknown speed is solved first (a gear pair:
+//! `ρ = r_a/r_b`), rows left with several unknowns by Gaussian elimination.
 //!
 //! Ranks are taken with the numbers of every check sample; a row that adds nothing is
 //! redundant (a loop of meshes whose ratio product is 1) and accepted; a row that leaves a

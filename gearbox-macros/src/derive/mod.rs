@@ -1,8 +1,8 @@
-//! The derivation of DESIGN §3 and §9, per variant: constraints into blocks with
-//! independent speeds (`blocks.rs`), springs into a basis of independent deflections
-//! (`springs.rs`), the states, and the outputs in the states (`outputs.rs`). The result, a
-//! [`Variant`], is everything `expand.rs` reads; what the derivation finds wrong is recorded
-//! as a [`Problem`] for `check.rs` to report.
+//! The derivation that `grammar.md` describes under *What the macro derives*, per variant:
+//! constraints into blocks with independent speeds (`blocks.rs`), springs into a basis of
+//! independent deflections (`springs.rs`), the states, and the outputs in the states
+//! (`outputs.rs`). The result, a [`Variant`], is everything `expand.rs` reads; what the
+//! derivation finds wrong is recorded as a [`Problem`] for `check.rs` to report.
 
 mod blocks;
 pub mod outputs;

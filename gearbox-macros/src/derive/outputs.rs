@@ -1,6 +1,6 @@
 //! Outputs in the states. Speeds are combinations of the block coordinates; a combination of
 //! angles is determined iff its row over the block coordinates lies in the row space of the
-//! springs' deflections (DESIGN §9.2), and is then that combination of the deflection
+//! springs' deflections (see `springs.rs`), and is then that combination of the deflection
 //! states (reduced against the springs' basis: linear in a chain's length).
 
 use super::springs::Springs;

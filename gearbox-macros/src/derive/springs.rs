@@ -1,8 +1,9 @@
-//! Spring networks (DESIGN §9.2): every spring's deflection is `d = W·φ` over the block
-//! coordinates; the states hold a basis of independent deflections, as many as the rank of
-//! `W` (the springs a variant's state list names, else greedily in declaration order), and
-//! every other spring's deflection is a combination of them. Springs that form a tree (a
-//! chain, a train tied to ground once) are all states, as before.
+//! Spring networks (grammar.md, *What the macro derives*, **States**): every spring's
+//! deflection is `d = W·φ` over the block coordinates; the states hold a basis of
+//! independent deflections, as many as the rank of `W` (the springs a variant's state list
+//! names, else greedily in declaration order), and every other spring's deflection is a
+//! combination of them. Springs that form a tree (a chain, a train tied to ground once) are
+//! all states, as before.
 
 use proc_macro2::Span;
 

@@ -1,7 +1,8 @@
 //! The code of a variant with switching elements (clutches, brakes, freewheels, lossy meshes,
 //! backlash contacts): the dynamics in a given mode, with the stuck elements' torques solved
-//! together as the multipliers of their constraints (DESIGN §9.3), and what the mode logic of
-//! gearbox-core reads (`switch_values`), the power balance and the outputs in a mode.
+//! together as the multipliers of their constraints (`gearbox_core::hybrid::constrained`),
+//! and what the mode logic of gearbox-core reads (`switch_values`), the power balance and
+//! the outputs in a mode.
 //!
 //! In a mode, a sliding clutch transmits `±kinetic(|slip|)`, a free one nothing, a backlash
 //! its contact force by its phase; the generalized forces then give the accelerations. A

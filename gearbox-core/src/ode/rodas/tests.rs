@@ -156,7 +156,8 @@ fn dopri5_on_the_stiff_case_crawls_or_reports_stiffness() {
     };
     let sol = dopri5(&sys, 0.0, 5.0, x0, &opts).unwrap();
     eprintln!("dopri5 stiff case {:?}", sol.stats);
-    // DESIGN §4: "Dormand–Prince needs about 12,700" steps here (stability-limited).
+    // Dormand–Prince needs about 12,700 steps here: its step size is held at the stability
+    // boundary by the stiff mesh mode, not by the tolerance.
     assert!(
         (11_000..14_500).contains(&sol.stats.steps),
         "{:?}",

@@ -4,7 +4,7 @@
 use crate::ast::{self, Item};
 use crate::ctxt::Ctxt;
 use crate::derive::Problem;
-use crate::model::{Need, Train, TreatedKind};
+use crate::model::{ParamKind, Train, TreatedKind};
 
 /// Run every rule on the resolved train.
 pub fn train(train: &Train, t: &ast::Train, cx: &Ctxt) {
@@ -20,9 +20,9 @@ pub fn train(train: &Train, t: &ast::Train, cx: &Ctxt) {
 fn parameter_defaults(train: &Train, t: &ast::Train, cx: &Ctxt) {
     for p in &train.params {
         let bad = match p.need {
-            Need::Positive => p.default <= 0.0,
-            Need::NonNegative => p.default < 0.0,
-            Need::Free => false,
+            ParamKind::Positive => p.default <= 0.0,
+            ParamKind::NonNegative => p.default < 0.0,
+            ParamKind::Free => false,
         };
         if !bad {
             continue;
@@ -31,7 +31,7 @@ fn parameter_defaults(train: &Train, t: &ast::Train, cx: &Ctxt) {
             Item::Param(d) if d.name == p.name => Some(&d.default),
             _ => None,
         });
-        let req = if p.need == Need::Positive {
+        let req = if p.need == ParamKind::Positive {
             "positive"
         } else {
             "non-negative"
@@ -52,11 +52,11 @@ fn parameter_defaults(train: &Train, t: &ast::Train, cx: &Ctxt) {
 /// planet radius `(r_r − r_s)/2` is positive only if the ring is larger than the sun).
 fn expression_values(train: &Train, cx: &Ctxt) {
     for v in &train.values {
-        if v.param.is_some() || v.need == Need::Free {
+        if v.param.is_some() || v.need == ParamKind::Free {
             continue;
         }
         if let Some(s) = &v.samples {
-            let bad = if v.need == Need::Positive {
+            let bad = if v.need == ParamKind::Positive {
                 s[0] <= 0.0
             } else {
                 s[0] < 0.0

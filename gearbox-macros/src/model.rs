@@ -7,9 +7,11 @@ use syn::{Expr, Ident};
 
 use crate::sym::Sym;
 
-/// What validation requires of a value.
+/// What validation requires of a value: any sign, `≥ 0` or `> 0` (mirrors gearbox-core's
+/// `ParamKind`, which the generated `ParamInfo` carries). Ordered by strictness, so a
+/// parameter used by several values needs the strictest.
 #[derive(Clone, Copy, PartialEq, Eq, Debug, PartialOrd, Ord)]
-pub enum Need {
+pub enum ParamKind {
     Free = 0,
     NonNegative = 1,
     Positive = 2,
@@ -20,7 +22,7 @@ pub struct Param {
     pub default: f64,
     pub doc: String,
     pub unit: String,
-    pub need: Need,
+    pub need: ParamKind,
     pub role: String,
 }
 
@@ -35,7 +37,7 @@ pub struct Value {
     pub text: String,
     /// The single parameter it is, if so.
     pub param: Option<usize>,
-    pub need: Need,
+    pub need: ParamKind,
     pub role: String,
     /// Values at the check samples (None where not evaluable).
     pub samples: Option<Vec<f64>>,

@@ -20,10 +20,10 @@ use crate::model::{SAMPLES, Train, TreatedKind};
 use crate::sym::Sym;
 
 /// Union-find with path halving.
-struct Dsu(Vec<usize>);
-impl Dsu {
+struct UnionFind(Vec<usize>);
+impl UnionFind {
     fn new(n: usize) -> Self {
-        Dsu((0..n).collect())
+        UnionFind((0..n).collect())
     }
     fn find(&mut self, mut i: usize) -> usize {
         while self.0[i] != i {
@@ -105,7 +105,7 @@ pub(super) fn derive(
     speeds: &[(Span, &syn::Ident)],
 ) -> Result<(Vec<Block>, Vec<usize>), Vec<Problem>> {
     let nb = train.bodies.len();
-    let mut dsu = Dsu::new(nb);
+    let mut dsu = UnionFind::new(nb);
     for (_, r) in rows {
         for w in r.windows(2) {
             dsu.union(w[0].0, w[1].0);

@@ -15,7 +15,7 @@ use proc_macro2::TokenStream;
 use quote::{format_ident, quote};
 
 use crate::derive::Variant;
-use crate::model::{Need, Train};
+use crate::model::{ParamKind, Train};
 
 fn camel(s: &str) -> String {
     s.split('_')
@@ -48,11 +48,11 @@ pub(crate) fn treatment_doc(name: &str) -> &'static str {
     }
 }
 
-fn need_tokens(krate: &TokenStream, n: Need) -> TokenStream {
+fn param_kind_tokens(krate: &TokenStream, n: ParamKind) -> TokenStream {
     match n {
-        Need::Positive => quote!(#krate::__private::ParamKind::Positive),
-        Need::NonNegative => quote!(#krate::__private::ParamKind::NonNegative),
-        Need::Free => quote!(#krate::__private::ParamKind::Free),
+        ParamKind::Positive => quote!(#krate::__private::ParamKind::Positive),
+        ParamKind::NonNegative => quote!(#krate::__private::ParamKind::NonNegative),
+        ParamKind::Free => quote!(#krate::__private::ParamKind::Free),
     }
 }
 
@@ -76,15 +76,15 @@ pub fn params(train: &Train) -> TokenStream {
     let info = train.params.iter().map(|p| {
         let name = p.name.to_string();
         let (d, unit, doc, role) = (p.default, &p.unit, &p.doc, &p.role);
-        let kind = need_tokens(krate, p.need);
+        let kind = param_kind_tokens(krate, p.need);
         quote!(#krate::__private::ParamInfo { name: #name, default: #d, unit: #unit, doc: #doc, kind: #kind, role: #role })
     });
     let names: Vec<_> = train.params.iter().map(|p| &p.name).collect();
     let idx = 0..np;
-    let exprs = train.values.iter().filter(|v| v.param.is_none() && v.need != Need::Free).map(|v| {
+    let exprs = train.values.iter().filter(|v| v.param.is_none() && v.need != ParamKind::Free).map(|v| {
         let code = &v.code;
         let (role, text) = (&v.role, &v.text);
-        let positive = v.need == Need::Positive;
+        let positive = v.need == ParamKind::Positive;
         quote! {
             #krate::__private::check_expression(#role, #text, { let __value: D = #code; __value }, #positive)?;
         }

@@ -3,12 +3,18 @@
 //! duplicate) are reported while resolving each item, every error goes to the `Ctxt`.
 //!
 //! * `mod.rs`: parameters, inputs, values, bodies, torques, variant blocks;
-//! * `elements.rs`: shafts, dampers, friction laws, meshes, planetary sets, differentials;
+//! * `elements.rs`: shafts, dampers, friction laws, and the dispatch of the element items;
+//! * `springs.rs`: a spring's properties (stiffness or law, damping, play);
+//! * `meshes.rs`: gear meshes and the treatments of a gear contact;
+//! * `sets/`: planetary sets and differentials;
+//! * `switches.rs`: clutches, brakes, freewheels;
 //! * `outputs.rs`: output expressions as linear combinations.
 
 mod elements;
+mod meshes;
 mod outputs;
 mod sets;
+mod springs;
 mod switches;
 
 use std::cell::RefCell;
@@ -20,7 +26,9 @@ use syn::{Expr, Ident};
 use crate::ast::{self, Item};
 use crate::ctxt::Ctxt;
 use crate::expr;
-use crate::model::{self, Body, Input, Need, Param, SAMPLES, Torque, Train, Value, VariantDecl};
+use crate::model::{
+    self, Body, Input, Param, ParamKind, SAMPLES, Torque, Train, Value, VariantDecl,
+};
 
 fn split_doc(docs: &[String]) -> (String, String) {
     let doc = docs.join(" ").trim().to_string();
@@ -35,7 +43,7 @@ fn split_doc(docs: &[String]) -> (String, String) {
 }
 
 /// Deterministic perturbation factors in [0.5, 2] for sample `s` and parameter `i`.
-fn factor(s: usize, i: usize) -> f64 {
+fn sample_factor(s: usize, i: usize) -> f64 {
     if s == 0 {
         return 1.0;
     }
@@ -139,7 +147,7 @@ fn params(train: &mut Train, names: &mut Names, cx: &Ctxt) {
                     default,
                     doc,
                     unit,
-                    need: Need::Free,
+                    need: ParamKind::Free,
                     role: String::new(),
                 });
             }
@@ -178,7 +186,7 @@ pub(crate) fn value(
     names: &Names,
     cx: &Ctxt,
     e: &Expr,
-    need: Need,
+    need: ParamKind,
     role: String,
 ) -> usize {
     let known: HashSet<String> = names.params.keys().cloned().collect();
@@ -192,7 +200,7 @@ pub(crate) fn derived_value(
     train: &mut Train,
     names: &Names,
     e: &Expr,
-    need: Need,
+    need: ParamKind,
     role: String,
     label: Option<String>,
 ) -> usize {
@@ -214,7 +222,7 @@ pub(crate) fn derived_value(
                 names
                     .params
                     .get(n)
-                    .map(|&i| train.params[i].default * factor(s, i))
+                    .map(|&i| train.params[i].default * sample_factor(s, i))
             })
         })
         .collect();
@@ -239,7 +247,7 @@ pub(crate) fn field_value(
     names: &Names,
     cx: &Ctxt,
     f: &ast::Field,
-    need: Need,
+    need: ParamKind,
     role: String,
 ) -> usize {
     let Some(sh) = &f.shared else {
@@ -304,7 +312,7 @@ fn bodies(train: &mut Train, names: &mut Names, cx: &Ctxt) {
                     names,
                     cx,
                     e,
-                    Need::Positive,
+                    ParamKind::Positive,
                     format!("inertia of body `{s}`"),
                 ),
                 None => {
@@ -345,8 +353,9 @@ pub(crate) fn add_body(
     train.bodies.len() - 1
 }
 
-/// Resolve an end: `Some(Some(i))` a body, `Some(None)` ground, `None` unknown (reported).
-pub(crate) fn end(
+/// Resolve the body an element ends at (or `ground`, where `ground_ok`): `Some(Some(i))` a
+/// body, `Some(None)` ground, `None` an unknown name or a ground not allowed (reported).
+pub(crate) fn body_or_ground(
     names: &Names,
     cx: &Ctxt,
     id: &Ident,
@@ -429,7 +438,7 @@ fn torques(train: &mut Train, names: &Names, cx: &Ctxt) {
                     None
                 }
             };
-            let body = end(names, cx, &tq.body, false, "a torque");
+            let body = body_or_ground(names, cx, &tq.body, false, "a torque");
             if let (Some(input), Some(Some(body))) = (input, body) {
                 train.torques.push(Torque { input, body });
             }

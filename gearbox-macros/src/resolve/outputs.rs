@@ -5,11 +5,11 @@ use std::collections::HashSet;
 
 use syn::Expr;
 
-use super::{Names, end, value};
+use super::{Names, body_or_ground, value};
 use crate::ast::Item;
 use crate::ctxt::Ctxt;
 use crate::expr;
-use crate::model::{Need, Output, Target, Train};
+use crate::model::{Output, ParamKind, Target, Train};
 use crate::sym::Sym;
 
 pub(super) fn resolve(train: &mut Train, names: &Names, cx: &Ctxt) {
@@ -166,24 +166,26 @@ fn linear_terms(
                 _ => None,
             };
             match (func.as_str(), arg) {
-                ("angle" | "speed", Some(id)) => match end(names, cx, &id, true, "an output") {
-                    Some(Some(b)) => {
-                        out.push((
-                            coef,
-                            if func == "angle" {
-                                Target::Angle(b)
-                            } else {
-                                Target::Speed(b)
-                            },
-                        ));
-                        true
+                ("angle" | "speed", Some(id)) => {
+                    match body_or_ground(names, cx, &id, true, "an output") {
+                        Some(Some(b)) => {
+                            out.push((
+                                coef,
+                                if func == "angle" {
+                                    Target::Angle(b)
+                                } else {
+                                    Target::Speed(b)
+                                },
+                            ));
+                            true
+                        }
+                        Some(None) => {
+                            cx.error_spanned_by(&id, format!("`{func}(ground)` is always zero"));
+                            false
+                        }
+                        None => false,
                     }
-                    Some(None) => {
-                        cx.error_spanned_by(&id, format!("`{func}(ground)` is always zero"));
-                        false
-                    }
-                    None => false,
-                },
+                }
                 ("deflection", Some(id)) => {
                     out.push((coef, Target::Deflection(id.to_string(), id.span())));
                     true
@@ -219,6 +221,13 @@ fn coefficient(train: &mut Train, names: &Names, cx: &Ctxt, e: &Expr) -> Option<
     if !before && cx.has_errors() {
         return None;
     }
-    let v = value(train, names, cx, e, Need::Free, "output coefficient".into());
+    let v = value(
+        train,
+        names,
+        cx,
+        e,
+        ParamKind::Free,
+        "output coefficient".into(),
+    );
     Some(train.value_sym(v))
 }

@@ -6,7 +6,7 @@ use std::collections::HashSet;
 
 use syn::Expr;
 
-use super::{Names, end, fields};
+use super::{Names, body_or_ground, fields};
 use crate::ast::{Item, SwitchDeclKind};
 use crate::ctxt::Ctxt;
 use crate::expr;
@@ -32,13 +32,13 @@ pub(super) fn resolve(train: &mut Train, names: &Names, cx: &Ctxt) {
             SwitchDeclKind::Brake => "a brake",
             SwitchDeclKind::Freewheel => "a freewheel",
         };
-        let a = end(names, cx, &s.a, false, what);
+        let a = body_or_ground(names, cx, &s.a, false, what);
         let b = match (&s.b, s.kind) {
             (Some(b), SwitchDeclKind::Brake) if b != "ground" => {
                 cx.error_spanned_by(b, "a brake acts against `ground`: write `brake NAME: BODY { … }` (a clutch joins two bodies)");
                 None
             }
-            (Some(b), _) => end(names, cx, b, true, what),
+            (Some(b), _) => body_or_ground(names, cx, b, true, what),
             (None, SwitchDeclKind::Brake) => Some(None),
             (None, _) => {
                 cx.error_spanned_by(

@@ -1,5 +1,5 @@
-//! Gear sets: a planetary set (sun, ring, carrier and N identical planets) and a bevel
-//! differential (case and two side gears), each with its treatments.
+//! A planetary set: its planets generated as bodies, the rolling constraints of the `rigid`
+//! treatment, the contact springs of the `compliant` one.
 //!
 //! All members' angles are in one fixed frame. A planetary set generates its planets as
 //! bodies `NAME_p1 … NAME_pN` (each with `planet_inertia` about its own axis, its angle the
@@ -11,144 +11,25 @@
 
 use syn::{Expr, Ident, parse_quote_spanned};
 
-use super::elements::{Claims, add_term};
-use super::{Names, add_body, derived_value, end, field_value, fields, value};
+use super::{count, distinct_members, member, member_with_radius, required};
 use crate::ast;
 use crate::ctxt::Ctxt;
 use crate::expr;
 use crate::model::{
-    Contribution, Direction, ElemKind, Element, InertiaTerm, Need, Train, Treated, TreatedKind,
-    Treatment,
+    Contribution, Direction, ElemKind, Element, InertiaTerm, ParamKind, Train, Treated,
+    TreatedKind, Treatment,
 };
+use crate::resolve::elements::{Claims, add_term};
+use crate::resolve::{Names, add_body, derived_value, field_value, fields, value};
 use crate::sym::Sym;
-
-/// A gear-set member written `BODY(RADIUS)`: the body (or `ground`) and the radius expression.
-pub(super) fn member_with_radius<'e>(
-    names: &Names,
-    cx: &Ctxt,
-    f: &'e ast::Field,
-) -> Option<(Option<usize>, &'e Expr, Ident)> {
-    let Expr::Call(c) = &f.value else {
-        cx.error_spanned_by(
-            &f.value,
-            format!(
-                "write `{}: BODY(RADIUS)`, the member and its pitch radius",
-                f.key
-            ),
-        );
-        return None;
-    };
-    let args: Vec<&'e Expr> = c.args.iter().collect();
-    let (Expr::Path(p), [r]) = (&*c.func, args.as_slice()) else {
-        cx.error_spanned_by(
-            &f.value,
-            format!(
-                "write `{}: BODY(RADIUS)`, the member and its pitch radius",
-                f.key
-            ),
-        );
-        return None;
-    };
-    let id = p.path.get_ident()?.clone();
-    let b = end(names, cx, &id, true, "a gear set member")?;
-    Some((b, *r, id))
-}
-
-/// A gear-set member written `BODY` (or `ground`).
-fn member(names: &Names, cx: &Ctxt, f: &ast::Field) -> Option<(Option<usize>, Ident)> {
-    let Expr::Path(p) = &f.value else {
-        cx.error_spanned_by(
-            &f.value,
-            format!("write `{}: BODY` (a declared body or `ground`)", f.key),
-        );
-        return None;
-    };
-    let Some(id) = p.path.get_ident() else {
-        cx.error_spanned_by(
-            &f.value,
-            format!("write `{}: BODY` (a declared body or `ground`)", f.key),
-        );
-        return None;
-    };
-    Some((end(names, cx, id, true, "a gear set member")?, id.clone()))
-}
-
-/// Report a body used for two members of one set.
-fn distinct_members(cx: &Ctxt, set: &Ident, members: &[(Option<usize>, &Ident)]) -> bool {
-    let mut ok = true;
-    for (i, (b, id)) in members.iter().enumerate() {
-        if b.is_some() && members[..i].iter().any(|(c, _)| c == b) {
-            cx.error_spanned_by(
-                id,
-                format!("`{id}` is used twice in `{set}`: each member of a gear set is its own body (only `ground` may appear more than once)"),
-            );
-            ok = false;
-        }
-    }
-    ok
-}
 
 /// The most planets a planetary set may have.
 const MAX_PLANETS: usize = 32;
 
-/// An integer literal field (`planets: 3`).
-fn count(cx: &Ctxt, f: &ast::Field, max: usize) -> Option<usize> {
-    let mut e = &f.value;
-    while let Expr::Group(g) = e {
-        e = &g.expr;
-    }
-    let n = match e {
-        Expr::Lit(syn::ExprLit {
-            lit: syn::Lit::Int(i),
-            ..
-        }) => i.base10_parse::<usize>().ok(),
-        _ => None,
-    };
-    match n {
-        Some(n) if (1..=max).contains(&n) => Some(n),
-        _ => {
-            cx.error_spanned_by(
-                &f.value,
-                format!("the number of planets must be an integer literal from 1 to {max}: the macro generates one body per planet"),
-            );
-            None
-        }
-    }
-}
-
 /// The default pressure angle of a compliant planetary set, 20° (rad).
 const DEFAULT_PRESSURE_ANGLE: f64 = 0.349_065_850_398_865_9;
 
-/// A required field, or an error at the set's braces.
-fn required<'f>(
-    cx: &Ctxt,
-    f: &std::collections::HashMap<String, &'f ast::Field>,
-    s: &ast::GearSet,
-    key: &str,
-    how: &str,
-) -> Option<&'f ast::Field> {
-    let got = f.get(key).copied();
-    if got.is_none() {
-        cx.error_at(
-            s.brace,
-            format!(
-                "{} `{}` has no `{key}`: write `{key}: {how}`",
-                what(s),
-                s.name
-            ),
-        );
-    }
-    got
-}
-
-fn what(s: &ast::GearSet) -> &'static str {
-    match s.kind {
-        ast::SetKind::Planetary => "planetary set",
-        ast::SetKind::Differential => "differential",
-    }
-}
-
-pub(super) fn planetary(
+pub(in crate::resolve) fn planetary(
     train: &mut Train,
     names: &mut Names,
     cx: &Ctxt,
@@ -183,9 +64,9 @@ pub(super) fn planetary(
         // Rigid, the planets only add kinetic energy (zero is a massless set); compliant,
         // each planet is a body of its own and needs an inertia.
         let need = if compliant {
-            Need::Positive
+            ParamKind::Positive
         } else {
-            Need::NonNegative
+            ParamKind::NonNegative
         };
         field_value(
             train,
@@ -202,7 +83,7 @@ pub(super) fn planetary(
             names,
             cx,
             e,
-            Need::NonNegative,
+            ParamKind::NonNegative,
             format!("mass of each planet of `{name}`"),
         )
     });
@@ -213,7 +94,7 @@ pub(super) fn planetary(
                 names,
                 cx,
                 rs,
-                Need::Positive,
+                ParamKind::Positive,
                 format!("sun radius of `{name}`"),
             );
             let vr = value(
@@ -221,7 +102,7 @@ pub(super) fn planetary(
                 names,
                 cx,
                 rr,
-                Need::Positive,
+                ParamKind::Positive,
                 format!("ring radius of `{name}`"),
             );
             Some((vs, vr, (*rs).clone(), (*rr).clone()))
@@ -246,7 +127,7 @@ pub(super) fn planetary(
         train,
         names,
         &rp_expr,
-        Need::Positive,
+        ParamKind::Positive,
         format!("planet radius (r_ring − r_sun)/2 of `{name}`"),
         Some(format!("rp_{name}")),
     );
@@ -259,7 +140,7 @@ pub(super) fn planetary(
         train,
         names,
         &rc_expr,
-        Need::Positive,
+        ParamKind::Positive,
         format!("carrier arm r_sun + r_planet of `{name}`"),
         Some(format!("rc_{name}")),
     );
@@ -351,7 +232,7 @@ pub(super) fn planetary(
                     train,
                     names,
                     &cos_expr,
-                    Need::Positive,
+                    ParamKind::Positive,
                     format!("cosine of the pressure angle of `{name}`"),
                     Some(format!("cos_alpha_{name}")),
                 );
@@ -457,25 +338,25 @@ fn planetary_treatments(
                     continue;
                 };
                 let f = fields(cx, &fl.fields, &KEYS, "a compliant planetary set");
-                let mut get = |key: &str, need: Need, role: &str| {
+                let mut get = |key: &str, need: ParamKind, role: &str| {
                     f.get(key).map(|e| {
                         field_value(train, names, cx, e, need, format!("{role} of `{name}`"))
                     })
                 };
-                let k_sun = get("sun_stiffness", Need::Positive, "sun–planet contact stiffness");
+                let k_sun = get("sun_stiffness", ParamKind::Positive, "sun–planet contact stiffness");
                 let k_ring = get(
                     "ring_stiffness",
-                    Need::Positive,
+                    ParamKind::Positive,
                     "ring–planet contact stiffness",
                 );
-                let c_sun = get("sun_damping", Need::NonNegative, "sun–planet contact damping");
+                let c_sun = get("sun_damping", ParamKind::NonNegative, "sun–planet contact damping");
                 let c_ring = get(
                     "ring_damping",
-                    Need::NonNegative,
+                    ParamKind::NonNegative,
                     "ring–planet contact damping",
                 );
                 let alpha = f.get("pressure_angle").map(|e| e.value.clone());
-                get("pressure_angle", Need::NonNegative, "pressure angle");
+                get("pressure_angle", ParamKind::NonNegative, "pressure angle");
                 let (Some(k_sun), Some(k_ring)) = (k_sun, k_ring) else {
                     cx.error_at(
                         fl.brace,
@@ -505,115 +386,4 @@ fn planetary_treatments(
         out.push(("rigid".into(), false, None));
     }
     out
-}
-
-pub(super) fn differential(
-    train: &mut Train,
-    names: &mut Names,
-    cx: &Ctxt,
-    claims: &mut Claims,
-    s: &ast::GearSet,
-) {
-    if !claims.claim(cx, &s.name) {
-        return;
-    }
-    let name = s.name.to_string();
-    let f = fields(
-        cx,
-        &s.fields,
-        &["case", "left", "right", "spider_inertia"],
-        "a differential",
-    );
-    let case = required(cx, &f, s, "case", "BODY").and_then(|f| member(names, cx, f));
-    let left = required(cx, &f, s, "left", "BODY").and_then(|f| member(names, cx, f));
-    let right = required(cx, &f, s, "right", "BODY").and_then(|f| member(names, cx, f));
-    let spider = f.get("spider_inertia").map(|e| {
-        field_value(
-            train,
-            names,
-            cx,
-            e,
-            Need::NonNegative,
-            format!("spider inertia of `{name}`"),
-        )
-    });
-    let mut treatments: Vec<(String, bool)> = Vec::new();
-    for t in &s.treatments {
-        let k = t.kind.to_string();
-        if treatments.iter().any(|(n, _)| *n == k) {
-            cx.error_spanned_by(&t.kind, format!("treatment `{k}` is given twice"));
-            continue;
-        }
-        if k != "open" && k != "locked" {
-            cx.error_spanned_by(
-                &t.kind,
-                format!("unknown differential treatment `{k}` (expected `open` or `locked`)"),
-            );
-            continue;
-        }
-        if let Some(fl) = &t.fields {
-            cx.error_at(
-                fl.brace,
-                format!("treatment `{k}` of a differential takes no properties"),
-            );
-        }
-        treatments.push((k, true));
-    }
-    if s.treatments.is_empty() {
-        treatments.push(("open".into(), false));
-    }
-    let (Some((bc, idc)), Some((bl, idl)), Some((br, idr))) = (case, left, right) else {
-        return;
-    };
-    if !distinct_members(cx, &s.name, &[(bc, &idc), (bl, &idl), (br, &idr)]) {
-        return;
-    }
-    let term = |w: &mut Vec<(usize, Sym)>, b: Option<usize>, c: f64| add_term(w, b, Sym::Num(c));
-    let mut out = Vec::new();
-    for (tname, explicit) in treatments {
-        let contribution = if tname == "open" {
-            // Ω_case = (Ω_left + Ω_right)/2; the spiders spin at (Ω_left − Ω_right)/2.
-            let mut row = Vec::new();
-            term(&mut row, bc, 2.0);
-            term(&mut row, bl, -1.0);
-            term(&mut row, br, -1.0);
-            let mut speed = Vec::new();
-            term(&mut speed, bl, 0.5);
-            term(&mut speed, br, -0.5);
-            Contribution {
-                rows: vec![row],
-                lossy: None,
-                elements: Vec::new(),
-                inertia_terms: spider
-                    .map(|j| InertiaTerm {
-                        inertia: train.value_sym(j),
-                        speed,
-                    })
-                    .into_iter()
-                    .collect(),
-            }
-        } else {
-            let mut l = Vec::new();
-            term(&mut l, bl, 1.0);
-            term(&mut l, bc, -1.0);
-            let mut r = Vec::new();
-            term(&mut r, br, 1.0);
-            term(&mut r, bc, -1.0);
-            Contribution {
-                rows: vec![l, r],
-                ..Default::default()
-            }
-        };
-        out.push(Treatment {
-            name: tname,
-            explicit,
-            contribution,
-        });
-    }
-    train.treated.push(Treated {
-        name: s.name.clone(),
-        kind: TreatedKind::Differential,
-        span: s.kw,
-        treatments: out,
-    });
 }

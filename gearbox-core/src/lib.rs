@@ -81,6 +81,7 @@ pub use roots::illinois;
 #[doc(hidden)]
 pub mod linearize_mode {
     pub use crate::equilibrium::{consistent_equilibrium, equilibrium_in_mode};
+    pub use crate::hybrid::switching::describe_mode as describe;
     pub use crate::linear::linearize_mode::*;
 }
 
@@ -120,7 +121,6 @@ pub use signal::{Signal, SignalError, Table};
 
 // --- switching and time ---
 pub use hybrid::complementarity::{ModeError, ModeOptions};
-pub use hybrid::switching::natural_mode;
 pub use hybrid::{
     Event, EventKind, Method, SignalPlant, SimError, SimOptions, Trajectory, simulate,
 };
@@ -136,7 +136,8 @@ pub use linalg::eigenvalues::eigenvalues;
 pub use linear::bode::{Bode, Resonance, auto_grid, bode, log_grid};
 pub use linear::damp::{PoleDamping, damp, dominant, dominant_by_report_method};
 pub use linear::linearize::{StateSpace, linearize, linearize_at_equilibrium};
-pub use linear::linearize_mode::{ModeLinearization, describe as describe_mode, linearize_mode};
+pub use hybrid::switching::{describe_mode, natural_mode};
+pub use linear::linearize_mode::{ModeLinearization, linearize_mode};
 pub use linear::modal::{
     DampedMode, ModalAnalysis, Mode, Normalization, damped_modes, undamped_modes,
 };

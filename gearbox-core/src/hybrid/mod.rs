@@ -15,7 +15,7 @@
 //! Speeds and deflections are continuous across a switch; only the mode changes.
 //!
 //! * [`switching`]: what a phase means for each kind of element, the values the mode logic
-//!   reads, the natural mode of a state;
+//!   reads, the natural mode of a state, a mode in words;
 //! * [`constrained`]: the accelerations of a mode with stuck elements and their torques
 //!   (the multipliers of their constraints);
 //! * [`complementarity`]: the mode decision, and the guards that end a mode;

@@ -1,6 +1,6 @@
-//! Switching elements: what a phase means for each kind, and the values the mode logic
-//! reads, from the numbers the generated code computes per element,
-//! `[slip, slip rate, force, kinetic capacity, holding capacity]`.
+//! Switching elements: what a phase means for each kind, the values the mode logic reads
+//! (from the numbers the generated code computes per element, `[slip, slip rate, force,
+//! kinetic capacity, holding capacity]`), the mode a state suggests, and a mode in words.
 
 use crate::model::{Model, Phase, SwitchKind, SwitchMode, SwitchValues};
 
@@ -143,4 +143,34 @@ pub fn natural_mode<M: Model<N>, const N: usize>(
         );
     }
     mode
+}
+
+/// A mode in words: `clutch stuck, mesh rolling forward (a drives)`.
+pub fn describe_mode<M: Model<N>, const N: usize>(mode: &SwitchMode) -> String {
+    M::SWITCHES
+        .iter()
+        .enumerate()
+        .map(|(i, s)| {
+            let phase = match (s.kind, mode.phase(i)) {
+                (SwitchKind::Backlash, Phase::Free) => "in its gap".to_string(),
+                (SwitchKind::Backlash, Phase::Forward) => "in contact forward".into(),
+                (SwitchKind::Backlash, Phase::Backward) => "in contact backward".into(),
+                (SwitchKind::Lossy, Phase::Forward | Phase::Backward) => format!(
+                    "rolling {} ({} drives)",
+                    if mode.phase(i) == Phase::Forward {
+                        "forward"
+                    } else {
+                        "backward"
+                    },
+                    if mode.a_drives(i) { "a" } else { "b" }
+                ),
+                (_, Phase::Forward) => "slipping forward".into(),
+                (_, Phase::Backward) => "slipping backward".into(),
+                (_, Phase::Stuck) => "stuck".into(),
+                (_, Phase::Free) => "free".into(),
+            };
+            format!("{} {phase}", s.name)
+        })
+        .collect::<Vec<_>>()
+        .join(", ")
 }

@@ -166,33 +166,3 @@ pub fn linearize_mode<M: Model<N>, const N: usize>(
         mode: *mode,
     })
 }
-
-/// A mode in words: `clutch stuck, mesh rolling forward (a drives)`.
-pub fn describe<M: Model<N>, const N: usize>(mode: &SwitchMode) -> String {
-    M::SWITCHES
-        .iter()
-        .enumerate()
-        .map(|(i, s)| {
-            let phase = match (s.kind, mode.phase(i)) {
-                (crate::SwitchKind::Backlash, Phase::Free) => "in its gap".to_string(),
-                (crate::SwitchKind::Backlash, Phase::Forward) => "in contact forward".into(),
-                (crate::SwitchKind::Backlash, Phase::Backward) => "in contact backward".into(),
-                (crate::SwitchKind::Lossy, Phase::Forward | Phase::Backward) => format!(
-                    "rolling {} ({} drives)",
-                    if mode.phase(i) == Phase::Forward {
-                        "forward"
-                    } else {
-                        "backward"
-                    },
-                    if mode.a_drives(i) { "a" } else { "b" }
-                ),
-                (_, Phase::Forward) => "slipping forward".into(),
-                (_, Phase::Backward) => "slipping backward".into(),
-                (_, Phase::Stuck) => "stuck".into(),
-                (_, Phase::Free) => "free".into(),
-            };
-            format!("{} {phase}", s.name)
-        })
-        .collect::<Vec<_>>()
-        .join(", ")
-}

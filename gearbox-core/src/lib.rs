@@ -2,9 +2,25 @@
 //!
 //! What an engineer does with a gear-train model: the [`Model`] trait that `gear_train!`
 //! generates, exact derivatives through num-dual ([`jacobian_x`], [`jacobian_u`],
-//! [`sensitivity`]), solvers ([`ode45`] as MATLAB's, [`dopri5`], the stiff [`rodas`]),
+//! [`sensitivity`]), solvers ([`ode45`](fn@ode45) as MATLAB's, [`dopri5`](fn@dopri5), the stiff
+//! [`rodas`](fn@rodas)),
 //! equilibria, linearisation, transfer functions, poles and zeros, damping, Bode data, step
-//! metrics and modal analysis. One algorithm per file, named after the math.
+//! metrics and modal analysis.
+//!
+//! One folder per job, one algorithm per file, named after the math; everything a user calls
+//! is also re-exported here, flat:
+//!
+//! | folder | what lives there |
+//! |---|---|
+//! | [`model`](mod@model) | the [`Model`] trait, switching elements, parameters, exact derivatives, initial states |
+//! | [`ode`](mod@ode) | the solvers ([`ode45`](mod@ode::ode45), [`dopri5`](mod@ode::dopri5), [`rodas`](mod@ode::rodas)), the Dormand–Prince tableau, what the solvers share |
+//! | [`signal`](mod@signal) | input signals `u(t)` |
+//! | [`hybrid`](mod@hybrid) | simulation with switching elements: modes, constraint torques, events |
+//! | [`equilibrium`](mod@equilibrium) | equilibria by damped Newton, also in a mode |
+//! | [`linear`](mod@linear) | linearisation, transfer functions, polynomials, Bode, damping, modes, linear step responses |
+//! | [`step_metrics`](mod@step_metrics) | metrics of a step response: the report's, MATLAB's `stepinfo`, accurate ones |
+//! | [`verify`](mod@verify) | a model checked against equations derived by hand |
+//! | [`linalg`](mod@linalg), [`roots`](mod@roots) | LU, elimination, eigenvalues; Brent and Illinois root finders |
 //!
 //! ```
 //! use gearbox_core::nalgebra::SVector;
@@ -132,11 +148,11 @@ pub use equilibrium::{
 };
 
 pub use error::AnalysisError;
+pub use hybrid::switching::{describe_mode, natural_mode};
 pub use linalg::eigenvalues::eigenvalues;
 pub use linear::bode::{Bode, Resonance, auto_grid, bode, log_grid};
 pub use linear::damp::{PoleDamping, damp, dominant, dominant_by_report_method};
 pub use linear::linearize::{StateSpace, linearize, linearize_at_equilibrium};
-pub use hybrid::switching::{describe_mode, natural_mode};
 pub use linear::linearize_mode::{ModeLinearization, linearize_mode};
 pub use linear::modal::{
     DampedMode, ModalAnalysis, Mode, Normalization, damped_modes, undamped_modes,

@@ -81,7 +81,7 @@ pub struct Equilibrium<const N: usize> {
 /// Errors: [`AnalysisError::Param`] if `params` fail validation,
 /// [`AnalysisError::NonFinite`] for a NaN/∞ input or initial guess,
 /// [`AnalysisError::Dimension`] if `u` does not have one value per declared input, and the
-/// Newton failures of [`newton`].
+/// Newton failures of [`newton`](fn@newton).
 pub fn equilibrium<M: Model<N>, const N: usize>(
     model: &M,
     params: &M::Params,

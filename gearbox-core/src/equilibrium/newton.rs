@@ -29,7 +29,7 @@ use crate::model::Model;
 
 /// Damped Newton for `F(x) = 0` given `fj(x) = (F(x), ∂F/∂x (x))`.
 ///
-/// This is the iteration behind [`equilibrium`], exposed for systems that are not a
+/// This is the iteration behind [`equilibrium`](fn@super::equilibrium), exposed for systems that are not a
 /// [`Model`] (and for testing the iteration on functions with known roots or none).
 pub fn newton<const N: usize, FJ>(
     mut fj: FJ,

@@ -59,7 +59,7 @@ pub(crate) fn stuck_rows<M: Model<N>, const N: usize>(
 /// Linearise `model` in `mode` at `(x, u)` with the named output, reduced to the mode's
 /// minimal states.
 ///
-/// Errors: as [`crate::linearize`].
+/// Errors: as [`linearize`](fn@crate::linearize).
 pub fn linearize_mode<M: Model<N>, const N: usize>(
     model: &M,
     params: &M::Params,

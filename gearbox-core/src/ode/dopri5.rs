@@ -17,7 +17,7 @@
 //! * **Initial step**: HINIT (see `hairer_initial_step` in [`solver`](mod@crate::ode)).
 //! * **Dense output** (§II.6): the quartic continuous extension of DOPRI5
 //!   ([`HAIRER_D`](crate::ode::dormand_prince::HAIRER_D)), stored per step in
-//!   [`DenseOutput`] and used to sample [`Dopri5Options::times`].
+//!   [`DenseOutput`](crate::DenseOutput) and used to sample [`Dopri5Options::times`].
 //! * **Stiffness detection** (§IV.2 of volume II): `h·λ̃` with
 //!   `λ̃ = ‖k₇ − k₆‖ / ‖y₁ − y₆‖` (stages 6 and 7 are both at `t + h`) estimates `h` times the
 //!   dominant eigenvalue; DOPRI5's stability boundary is about 3.3. Tested every

@@ -1,20 +1,20 @@
 //! Step-response metrics, three kinds, named for what they are.
 //!
-//! 1. [`report`]: exactly the report's MATLAB `compute_metrics` (Listings 1 and 2):
+//! 1. [`report`](fn@report): exactly the report's MATLAB `compute_metrics` (Listings 1 and 2):
 //!    ```matlab
 //!    steady_state = mean(response(end-10:end));      % the last 11 samples
 //!    overshoot    = max(response) - steady_state;    % an absolute value, not a percentage
 //!    [peak, location] = findpeaks(response, time);
 //!    if length(location) > 1, avg_period = mean(diff(location)); else, avg_period = NaN; end
 //!    ```
-//!    with MATLAB's `findpeaks` ([`findpeaks`]). Its numbers depend on the sampling: on
+//!    with MATLAB's `findpeaks` ([`findpeaks`](fn@findpeaks)). Its numbers depend on the sampling: on
 //!    ode45's output the "steady state" is wherever the last 11 samples happen to sit, and
 //!    the period is the spacing of whatever strict local maxima the samples show, physical or
 //!    not.
-//! 2. [`stepinfo`]: MATLAB's `stepinfo(y, t, yfinal, yinit)` definitions (rise time 10–90 %,
+//! 2. [`stepinfo`](fn@stepinfo): MATLAB's `stepinfo(y, t, yfinal, yinit)` definitions (rise time 10–90 %,
 //!    transient and settling time with a 2 % threshold, overshoot and undershoot in %, peak,
 //!    peak time), from samples with linear interpolation between them.
-//! 3. [`accurate`] / [`accurate_with_slope`]: from a dense output `y(t)` (a tight-tolerance
+//! 3. [`accurate`](fn@accurate) / [`accurate_with_slope`]: from a dense output `y(t)` (a tight-tolerance
 //!    solution's interpolant, or an exact response): the steady state passed in from the
 //!    equilibrium solve, the true maximum, maxima located by root-finding the slope, and the
 //!    period from successive maxima, ignoring maxima whose prominence is below the solver's

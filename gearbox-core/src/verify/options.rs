@@ -3,6 +3,8 @@
 use thiserror::Error;
 
 use super::report::Sample;
+#[cfg(doc)]
+use super::{verify_jacobian, verify_rhs};
 
 /// Options of [`verify_rhs`] and [`verify_jacobian`] (the module docs describe the
 /// sampling and the mismatch rule).

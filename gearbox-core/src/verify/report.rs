@@ -4,6 +4,8 @@
 use core::fmt;
 
 use super::options::{VerifyError, VerifyOptions};
+#[cfg(doc)]
+use super::{verify_jacobian, verify_rhs};
 use crate::model::Model;
 use crate::model::params::ParamSet;
 

@@ -29,8 +29,9 @@ use crate::model::Model;
 
 /// Damped Newton for `F(x) = 0` given `fj(x) = (F(x), ∂F/∂x (x))`.
 ///
-/// This is the iteration behind [`equilibrium`](fn@super::equilibrium), exposed for systems that are not a
-/// [`Model`] (and for testing the iteration on functions with known roots or none).
+/// This is the iteration behind [`equilibrium`](fn@super::equilibrium), exposed for systems
+/// that are not a [`Model`] (and for testing the iteration on functions with known roots or
+/// none).
 pub fn newton<const N: usize, FJ>(
     mut fj: FJ,
     opts: &EquilibriumOptions<N>,

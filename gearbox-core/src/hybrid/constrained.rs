@@ -1,7 +1,8 @@
 //! The accelerations of a mode with stuck elements: `M a = F − Hᵀλ` with `G a = 0` for the
 //! rows of the stuck elements, whose torques are the multipliers `λ` of their constraints,
-//! generic over the dual type so that the Jacobian of a mode is exact. `G` is the rows of the stuck elements' slips; `H` is the
-//! same but where a lossy mesh passes a torque on with its efficiency (`H = G` otherwise).
+//! generic over the dual type so that the Jacobian of a mode is exact. `G` is the rows of
+//! the stuck elements' slips; `H` is the same but where a lossy mesh passes a torque on
+//! with its efficiency (`H = G` otherwise).
 //!
 //! By the Schur complement (the "Delassus" matrix of contact mechanics; Pfeiffer & Glocker,
 //! *Multibody Dynamics with Unilateral Contacts*, 1996, ch. 5): with `a₀ = M⁻¹F` and

@@ -5,7 +5,8 @@
 //! * [`switches`]: switching elements, their [`Phase`]s and the [`SwitchMode`] of a variant;
 //! * [`structure`]: the mass matrix and linear springs for modal analysis;
 //! * [`info`]: readable equations and the listings of trains and variants;
-//! * [`params`]: the generated parameter sets ([`ParamSet`](params::ParamSet)) and their validation;
+//! * [`params`]: the generated parameter sets ([`ParamSet`](params::ParamSet)) and their
+//!   validation;
 //! * [`derivatives`]: exact Jacobians and sensitivities through num-dual;
 //! * [`initial`]: initial states by name (`speed(BODY)`, `deflection(ELEMENT)`).
 

@@ -4,7 +4,8 @@
 //! # The method (Hairer, Nørsett & Wanner, *Solving Ordinary Differential Equations I*,
 //! 2nd ed., Springer 1993, §II.4–II.6 and the code DOPRI5 in its appendix)
 //!
-//! The pair is [`dormand_prince`](mod@crate::ode::dormand_prince) with local extrapolation and FSAL.
+//! The pair is [`dormand_prince`](mod@crate::ode::dormand_prince) with local extrapolation
+//! and FSAL.
 //!
 //! * **Error norm** (II.4.11): `err = sqrt( Σᵢ (h Σⱼ eⱼkⱼ,ᵢ / skᵢ)² / N )`,
 //!   `skᵢ = atol + rtol·max(|yᵢ|, |y_newᵢ|)`; accept when `err ≤ 1`.
@@ -14,7 +15,7 @@
 //!   min(1/fac_min, fac/safety))`; `err_old = max(err, 1e-4)` of the last accepted step.
 //!   After a rejection the next accepted step may not grow, and a rejected step shrinks by
 //!   `min(1/fac_min, err^(1/5−0.75β)/safety)`. `β = 0` is the classical I controller.
-//! * **Initial step**: HINIT (see `hairer_initial_step` in [`solver`](mod@crate::ode)).
+//! * **Initial step**: HINIT (`hairer_initial_step` in `ode/start.rs`).
 //! * **Dense output** (§II.6): the quartic continuous extension of DOPRI5
 //!   ([`HAIRER_D`](crate::ode::dormand_prince::HAIRER_D)), stored per step in
 //!   [`DenseOutput`](crate::DenseOutput) and used to sample [`Dopri5Options::times`].

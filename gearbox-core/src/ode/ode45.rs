@@ -4,8 +4,8 @@
 //! # The algorithm (Shampine & Reichelt, "The MATLAB ODE Suite", SIAM J. Sci. Comput. 18(1),
 //! 1997; `ode45.m`, `odearguments.m`, `ntrp45split.m`)
 //!
-//! The pair is [`dormand_prince`](mod@crate::ode::dormand_prince) with local extrapolation and FSAL.
-//! With `threshold = AbsTol/RelTol` (componentwise, here a scalar):
+//! The pair is [`dormand_prince`](mod@crate::ode::dormand_prince) with local extrapolation
+//! and FSAL. With `threshold = AbsTol/RelTol` (componentwise, here a scalar):
 //!
 //! * `hmax = min(|tf − t0|, MaxStep)`, `MaxStep = 0.1|tf − t0|` by default;
 //!   `hmin = 16·eps(t)`, recomputed at every step.
@@ -67,8 +67,8 @@ pub struct Ode45Options {
     pub max_steps: usize,
     /// Also return the `ntrp45` continuous extension as [`Solution::dense`]. Default `false`.
     pub dense_output: bool,
-    /// Hairer's stiffness test (see `StiffnessTest` in `solver.rs`), every this many accepted
-    /// steps: a run whose step size is pinned to the stability boundary stops with
+    /// Hairer's stiffness test (see `StiffnessTest` in `ode/stiffness.rs`), every this many
+    /// accepted steps: a run whose step size is pinned to the stability boundary stops with
     /// [`SolveError::LikelyStiff`] instead of crawling. MATLAB's ode45 has no such test; it
     /// never changes an accepted step, so results are MATLAB's whenever it does not fire.
     /// Default `Some(1000)`; `None` turns it off.

@@ -7,18 +7,18 @@
 //!    [peak, location] = findpeaks(response, time);
 //!    if length(location) > 1, avg_period = mean(diff(location)); else, avg_period = NaN; end
 //!    ```
-//!    with MATLAB's `findpeaks` ([`findpeaks`](fn@findpeaks)). Its numbers depend on the sampling: on
-//!    ode45's output the "steady state" is wherever the last 11 samples happen to sit, and
-//!    the period is the spacing of whatever strict local maxima the samples show, physical or
-//!    not.
-//! 2. [`stepinfo`](fn@stepinfo): MATLAB's `stepinfo(y, t, yfinal, yinit)` definitions (rise time 10–90 %,
-//!    transient and settling time with a 2 % threshold, overshoot and undershoot in %, peak,
-//!    peak time), from samples with linear interpolation between them.
-//! 3. [`accurate`](fn@accurate) / [`accurate_with_slope`]: from a dense output `y(t)` (a tight-tolerance
-//!    solution's interpolant, or an exact response): the steady state passed in from the
-//!    equilibrium solve, the true maximum, maxima located by root-finding the slope, and the
-//!    period from successive maxima, ignoring maxima whose prominence is below the solver's
-//!    tolerance (ripple, not oscillation).
+//!    with MATLAB's `findpeaks` ([`findpeaks`](fn@findpeaks)). Its numbers depend on the
+//!    sampling: on ode45's output the "steady state" is wherever the last 11 samples happen
+//!    to sit, and the period is the spacing of whatever strict local maxima the samples
+//!    show, physical or not.
+//! 2. [`stepinfo`](fn@stepinfo): MATLAB's `stepinfo(y, t, yfinal, yinit)` definitions (rise
+//!    time 10–90 %, transient and settling time with a 2 % threshold, overshoot and
+//!    undershoot in %, peak, peak time), from samples with linear interpolation between them.
+//! 3. [`accurate`](fn@accurate) / [`accurate_with_slope`]: from a dense output `y(t)` (a
+//!    tight-tolerance solution's interpolant, or an exact response): the steady state passed
+//!    in from the equilibrium solve, the true maximum, maxima located by root-finding the
+//!    slope, and the period from successive maxima, ignoring maxima whose prominence is
+//!    below the solver's tolerance (ripple, not oscillation).
 //!
 //! Files: [`report`](mod@report), [`findpeaks`](mod@findpeaks), [`stepinfo`](mod@stepinfo),
 //! [`accurate`](mod@accurate) (with [`refine_grid`]); the extrema are refined by Brent's

@@ -81,7 +81,8 @@ pub fn params(train: &Train) -> TokenStream {
     });
     let names: Vec<_> = train.params.iter().map(|p| &p.name).collect();
     let idx = 0..np;
-    let exprs = train.values.iter().filter(|v| v.param.is_none() && v.need != ParamKind::Free).map(|v| {
+    let checked = train.values.iter();
+    let exprs = checked.filter(|v| v.param.is_none() && v.need != ParamKind::Free).map(|v| {
         let code = &v.code;
         let (role, text) = (&v.role, &v.text);
         let positive = v.need == ParamKind::Positive;

@@ -343,13 +343,21 @@ fn planetary_treatments(
                         field_value(train, names, cx, e, need, format!("{role} of `{name}`"))
                     })
                 };
-                let k_sun = get("sun_stiffness", ParamKind::Positive, "sun–planet contact stiffness");
+                let k_sun = get(
+                    "sun_stiffness",
+                    ParamKind::Positive,
+                    "sun–planet contact stiffness",
+                );
                 let k_ring = get(
                     "ring_stiffness",
                     ParamKind::Positive,
                     "ring–planet contact stiffness",
                 );
-                let c_sun = get("sun_damping", ParamKind::NonNegative, "sun–planet contact damping");
+                let c_sun = get(
+                    "sun_damping",
+                    ParamKind::NonNegative,
+                    "sun–planet contact damping",
+                );
                 let c_ring = get(
                     "ring_damping",
                     ParamKind::NonNegative,

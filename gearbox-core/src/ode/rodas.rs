@@ -15,10 +15,6 @@
 //! ```
 //!
 //! (stiffly accurate: `y₁` is the argument of stage 6 plus `u₆`; `α₅ = α₆ = 1`, `γ₅ = γ₆ = 0`)
-//!
-//! ```text
-//! ```
-//!
 //! with `γ = 1/4`, `J = ∂f/∂y(t, y)` from [`OdeSystem::jacobian`]. One LU decomposition of
 //! `I/(γh) − J` per step attempt; a rejected step keeps the Jacobian and refactorises with the
 //! new `h`.
@@ -53,7 +49,6 @@ use super::start::{Start, StartOptions, start};
 use super::step_control::{
     NonFiniteTrials, PredictiveController, all_finite, check_attempt, next_step, rms_error_norm,
 };
-
 use super::system::OdeSystem;
 pub use crate::linalg::lu::{Lu, STACK_LU_MAX};
 

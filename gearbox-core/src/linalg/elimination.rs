@@ -44,6 +44,9 @@ pub fn solve_spd<D: DualNum<Primitive = f64> + Copy, const K: usize>(
 
 /// Factor `m` in place, `m = L U` without pivoting (`L` unit lower, stored below the
 /// diagonal), for repeated solves with [`lu_solve`].
+// Inline, as it was in the module of its one caller (`constrained`, every evaluation of a
+// mode with stuck elements): the move must not cost a call.
+#[inline]
 #[allow(clippy::needless_range_loop)] // rows r > c of a matrix whose row c is read
 pub(crate) fn lu_in_place<D: DualNum<Primitive = f64> + Copy, const S: usize>(m: &mut [[D; S]; S]) {
     for c in 0..S {
@@ -60,6 +63,7 @@ pub(crate) fn lu_in_place<D: DualNum<Primitive = f64> + Copy, const S: usize>(m:
 }
 
 /// Solve `m·x = b` with `lu` the factors of [`lu_in_place`]`(m)`.
+#[inline]
 pub(crate) fn lu_solve<D: DualNum<Primitive = f64> + Copy, const S: usize>(
     lu: &[[D; S]; S],
     b: [D; S],

@@ -1,7 +1,6 @@
 //! Rodas4 on the stiff tiltrotor and the reference problems: accuracy, orders, the time derivative,
 //! dense output, the heap factorisation, errors.
 
-use super::method::{iteration_matrix, stages};
 use super::*;
 use crate::FnSystem;
 use crate::ode::Stats;

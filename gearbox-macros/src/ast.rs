@@ -1,7 +1,7 @@
 //! Syntax of a `gear_train!` declaration: a typed view of the tokens, spans kept.
 //!
 //! Only syntax is checked here (the parser is `parse.rs`). Names are resolved in
-//! `resolve.rs`; a statement that does not parse is recorded and skipped, so the other
+//! `resolve/`; a statement that does not parse is recorded and skipped, so the other
 //! statements are still checked and every mistake is reported in one build.
 
 use proc_macro2::{Span, TokenStream};

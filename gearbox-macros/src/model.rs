@@ -1,6 +1,6 @@
 //! The resolved train: every name looked up once, every value an index into
 //! [`Train::values`], every treatment an enum with what it contributes to a variant. Built by
-//! `resolve.rs`, read by `derive.rs` (per variant) and `expand.rs`.
+//! `resolve/`, read by `derive/` (per variant) and `expand/`.
 
 use proc_macro2::{Span, TokenStream};
 use syn::{Expr, Ident};

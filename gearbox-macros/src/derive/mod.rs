@@ -1,7 +1,7 @@
 //! The derivation that `grammar.md` describes under *What the macro derives*, per variant:
 //! constraints into blocks with independent speeds (`blocks.rs`), springs into a basis of
 //! independent deflections (`springs.rs`), the states, and the outputs in the states
-//! (`outputs.rs`). The result, a [`Variant`], is everything `expand.rs` reads; what the
+//! (`outputs.rs`). The result, a [`Variant`], is everything `expand/` reads; what the
 //! derivation finds wrong is recorded as a [`Problem`] for `check.rs` to report.
 
 mod blocks;

@@ -114,7 +114,6 @@ pub use model::derivatives::{
     energy_residual, energy_residual_in, jacobian_u, jacobian_u_in, jacobian_x, jacobian_x_in,
     output_row, rhs, sensitivity,
 };
-
 pub use model::initial::{InitialError, initial_state, initial_state_from};
 pub use model::params::{ParamError, ParamInfo, ParamKind, ParamSet};
 pub use model::{
@@ -146,7 +145,6 @@ pub use equilibrium::{
     Equilibrium, EquilibriumOptions, consistent_equilibrium, equilibrium, equilibrium_in_mode,
     newton,
 };
-
 pub use error::AnalysisError;
 pub use hybrid::switching::{describe_mode, natural_mode};
 pub use linalg::eigenvalues::eigenvalues;
@@ -157,7 +155,6 @@ pub use linear::linearize_mode::{ModeLinearization, linearize_mode};
 pub use linear::modal::{
     DampedMode, ModalAnalysis, Mode, Normalization, damped_modes, undamped_modes,
 };
-
 pub use linear::polynomial::Polynomial;
 pub use linear::step_response::{StepResponse, matlab_step_grid, report_step, step_response, zoh};
 pub use linear::transfer_function::TransferFunction;

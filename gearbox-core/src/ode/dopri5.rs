@@ -39,7 +39,6 @@ use super::start::{Start, StartOptions, start};
 use super::step_control::{
     NonFiniteTrials, PiController, all_finite, check_attempt, next_step, rms_error_norm,
 };
-
 use super::stiffness::StiffnessTest;
 use super::system::OdeSystem;
 

@@ -34,7 +34,6 @@ mod tests;
 pub use accurate::{
     AccurateMetrics, AccurateOptions, Extremum, accurate, accurate_with_slope, refine_grid,
 };
-
 pub use findpeaks::findpeaks;
 pub use report::{ReportMetrics, report};
 pub use stepinfo::{StepInfo, StepInfoOptions, stepinfo};

@@ -1,10 +1,10 @@
-//! Constraint blocks (DESIGN §9.1): bodies joined by constraint rows `Σ gᵢ Ωᵢ = 0` form a
-//! block; its degrees of freedom are the body count less the rows' rank; its coordinates are
-//! the speeds of the bodies the variant's state list names, completed greedily in body order
-//! (declared bodies before generated ones); every member's speed is then a combination of
-//! the coordinates, `Ω = T ν`, by elimination in the order the user reads: a row with one
-//! unknown speed is solved first (a gear pair: `ρ = r_a/r_b`), rows left with several
-//! unknowns by Gaussian elimination.
+//! Constraint blocks (grammar.md, *What the macro derives*, **Blocks**): bodies joined by
+//! constraint rows `Σ gᵢ Ωᵢ = 0` form a block; its degrees of freedom are the body count
+//! less the rows' rank; its coordinates are the speeds of the bodies the variant's state
+//! list names, completed greedily in body order (declared bodies before generated ones);
+//! every member's speed is then a combination of the coordinates, `Ω = T ν`, by elimination
+//! in the order the user reads: a row with one unknown speed is solved first (a gear pair:
+//! `ρ = r_a/r_b`), rows left with several unknowns by Gaussian elimination.
 //!
 //! Ranks are taken with the numbers of every check sample; a row that adds nothing is
 //! redundant (a loop of meshes whose ratio product is 1) and accepted; a row that leaves a
@@ -20,10 +20,10 @@ use crate::model::{SAMPLES, Train, TreatedKind};
 use crate::sym::Sym;
 
 /// Union-find with path halving.
-struct Dsu(Vec<usize>);
-impl Dsu {
+struct UnionFind(Vec<usize>);
+impl UnionFind {
     fn new(n: usize) -> Self {
-        Dsu((0..n).collect())
+        UnionFind((0..n).collect())
     }
     fn find(&mut self, mut i: usize) -> usize {
         while self.0[i] != i {
@@ -105,7 +105,7 @@ pub(super) fn derive(
     speeds: &[(Span, &syn::Ident)],
 ) -> Result<(Vec<Block>, Vec<usize>), Vec<Problem>> {
     let nb = train.bodies.len();
-    let mut dsu = Dsu::new(nb);
+    let mut dsu = UnionFind::new(nb);
     for (_, r) in rows {
         for w in r.windows(2) {
             dsu.union(w[0].0, w[1].0);

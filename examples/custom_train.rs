@@ -82,16 +82,18 @@ fn main() -> std::process::ExitCode {
      *   M q1' = t_m − b_m q1 − ρ k_s q3
      *   j_p q2' = k_s q3 − c_d q2 |q2|
      *   q3' = ρ q1 − q2                                                                   */
-    let hand = |p: &[f64], x: &[f64; 3], u: &[f64]| {
-        let (j_m, r_p, r_g, j_g, k_s, j_p, c_d, b_m) =
-            (p[0], p[1], p[2], p[3], p[4], p[5], p[6], p[7]);
-        let rho = r_p / r_g;
-        let m = j_m + j_g * rho * rho;
-        [
-            (u[0] - b_m * x[0] - rho * k_s * x[2]) / m,
-            (k_s * x[2] - c_d * x[1] * x[1].abs()) / j_p,
-            rho * x[0] - x[1],
-        ]
+    // The parameters by name (the typed `drive::Params`), the states and the input by the
+    // variant's generated index constants.
+    use drive::Rigid as R;
+    let hand = |p: &drive::Params, x: &[f64; 3], u: &[f64]| {
+        let (q1, q2, q3) = (x[R::SPEED_MOTOR], x[R::SPEED_PROP], x[R::DEFLECTION_SHAFT]);
+        let rho = p.r_p / p.r_g;
+        let m = p.j_m + p.j_g * rho * rho;
+        let mut f = [0.0; 3];
+        f[R::SPEED_MOTOR] = (u[R::INPUT_T_M] - p.b_m * q1 - rho * p.k_s * q3) / m;
+        f[R::SPEED_PROP] = (p.k_s * q3 - p.c_d * q2 * q2.abs()) / p.j_p;
+        f[R::DEFLECTION_SHAFT] = rho * q1 - q2;
+        f
     };
     let report = verify_rhs(&drive::Rigid, hand, &VerifyOptions::default()).expect("valid options");
     println!("{report}");

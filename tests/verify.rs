@@ -52,8 +52,12 @@ fn failing(report: &gearbox::VerifyReport) -> Vec<(&'static str, Option<&'static
 #[test]
 fn report_equations_20_to_22_pass_for_the_rigid_variant() {
     let opts = VerifyOptions::default();
-    let report =
-        verify_rhs(&Rigid, |p, q, u| report_eqs(p, q, u, -1.0, 1.0), &opts).expect("valid options");
+    let report = verify_rhs(
+        &Rigid,
+        |p: &[f64], q: &[f64; 3], u: &[f64]| report_eqs(p, q, u, -1.0, 1.0),
+        &opts,
+    )
+    .expect("valid options");
     assert!(report.passed, "{report}");
     assert!(report.ok().is_ok());
     assert_eq!(report.samples, 1000);
@@ -74,7 +78,7 @@ fn report_equations_20_to_22_pass_for_the_rigid_variant() {
 fn one_wrong_sign_in_equation_20_names_speed_input_and_nothing_else() {
     let report = verify_rhs(
         &Rigid,
-        |p, q, u| report_eqs(p, q, u, 1.0, 1.0), // + K1 q2 in (20)
+        |p: &[f64], q: &[f64; 3], u: &[f64]| report_eqs(p, q, u, 1.0, 1.0), // + K1 q2 in (20)
         &VerifyOptions::default(),
     )
     .expect("valid options");
@@ -126,7 +130,7 @@ fn a_wrong_factor_in_equation_22_names_speed_gear3() {
     // R2·R2 instead of R2·R3 in the shaft term of (22): factor R2/R3 = 2 at the defaults.
     let report = verify_rhs(
         &Rigid,
-        |p, q, u| report_eqs(p, q, u, -1.0, p[5] / p[6]),
+        |p: &[f64], q: &[f64; 3], u: &[f64]| report_eqs(p, q, u, -1.0, p[5] / p[6]),
         &VerifyOptions::default(),
     )
     .expect("valid options");
@@ -136,7 +140,7 @@ fn a_wrong_factor_in_equation_22_names_speed_gear3() {
     // A factor as small as 1 + 1e-6 is still far above the tolerance.
     let report = verify_rhs(
         &Rigid,
-        |p, q, u| report_eqs(p, q, u, -1.0, 1.0 + 1e-6),
+        |p: &[f64], q: &[f64; 3], u: &[f64]| report_eqs(p, q, u, -1.0, 1.0 + 1e-6),
         &VerifyOptions::default(),
     )
     .expect("valid options");
@@ -248,7 +252,7 @@ fn samples_are_deterministic_in_the_seed_and_respect_the_parameter_kinds() {
     let checked = std::cell::Cell::new(0);
     let report = verify_rhs(
         &Rigid,
-        |p, q, u| {
+        |p: &[f64], q: &[f64; 3], u: &[f64]| {
             assert!(Params::from_values(p).unwrap().validate().is_ok());
             for (v, d) in p.iter().zip(&defaults) {
                 let f = v / d;
@@ -266,7 +270,7 @@ fn samples_are_deterministic_in_the_seed_and_respect_the_parameter_kinds() {
     assert_eq!(checked.get(), 200);
     let report = verify_rhs(
         &oscillator::Default,
-        |p, x, u| {
+        |p: &[f64], x: &[f64; 2], u: &[f64]| {
             let (j, k, c) = (p[0], p[1], p[2]);
             assert!(j > 0.0 && k > 0.0 && (0.0..1.0).contains(&c), "{p:?}");
             [(u[0] - k * x[1] - c * x[0]) / j, x[0]]
@@ -278,7 +282,7 @@ fn samples_are_deterministic_in_the_seed_and_respect_the_parameter_kinds() {
     // Mesh deflections (metres) are scaled by length_scale.
     let report = verify_rhs(
         &Compliant,
-        |p, x, u| {
+        |p: &[f64], x: &[f64; 5], u: &[f64]| {
             assert!(x[4].abs() <= opts.state_range * opts.length_scale);
             compliant_eqs(p, x, u)
         },
@@ -292,7 +296,7 @@ fn samples_are_deterministic_in_the_seed_and_respect_the_parameter_kinds() {
 fn non_finite_hand_values_fail_and_bad_options_are_rejected() {
     let report = verify_rhs(
         &Rigid,
-        |p, q, u| {
+        |p: &[f64], q: &[f64; 3], u: &[f64]| {
             let mut f = report_eqs(p, q, u, -1.0, 1.0);
             f[1] = f64::NAN;
             f
@@ -329,11 +333,68 @@ fn non_finite_hand_values_fail_and_bad_options_are_rejected() {
     }
     let bad = verify_rhs(
         &Rigid,
-        |p, q, u| report_eqs(p, q, u, -1.0, 1.0),
+        |p: &[f64], q: &[f64; 3], u: &[f64]| report_eqs(p, q, u, -1.0, 1.0),
         &VerifyOptions {
             samples: 0,
             ..VerifyOptions::default()
         },
     );
     assert!(matches!(bad, Err(VerifyError::InvalidOptions { .. })));
+}
+
+#[test]
+fn a_hand_derivation_by_parameter_and_state_names() {
+    // (20)–(22) with the typed parameters and the generated index constants, as a user
+    // writes them from the report's page: no positional p[8] or x[2].
+    let (w1, tw, w3, tm) = (
+        Rigid::SPEED_INPUT,
+        Rigid::DEFLECTION_SHAFT,
+        Rigid::SPEED_GEAR3,
+        Rigid::INPUT_TM,
+    );
+    assert_eq!([w1, tw, w3, tm], [0, 1, 2, 0]);
+    assert_eq!(Rigid::OUTPUT_TWIST, 0);
+    let by_name = |p: &Params, x: &[f64; 3], u: &[f64]| {
+        let mut f = [0.0; 3];
+        f[w1] = (u[tm] - p.k1 * x[tw] - p.b1 * x[w1]) / p.j1;
+        f[tw] = x[w1] - (p.r3 / p.r2) * x[w3];
+        f[w3] = (p.k1 * p.r2 * p.r3 * x[tw]
+            - p.r2 * p.r2 * (p.c3 * x[w3] + p.beta * x[w3].powi(3)))
+            / (p.j2 * p.r3 * p.r3 + p.j3 * p.r2 * p.r2);
+        f
+    };
+    let opts = VerifyOptions::default();
+    let r = verify_rhs(&Rigid, by_name, &opts).unwrap();
+    assert!(r.passed, "{r}");
+    // The by-name form equals the fixture's positional one at any point.
+    let (p, x, u) = (Params::default(), [0.3, -0.002, 1.1], [2.0]);
+    let f = by_name(&p, &x, &u);
+    let g = report_eqs(&p.values(), &x, &u, -1.0, 1.0);
+    for i in 0..3 {
+        assert!(
+            (f[i] - g[i]).abs() <= 1e-14 * g[i].abs().max(1.0),
+            "{f:?} vs {g:?}"
+        );
+    }
+    // A wrong sign by name is named like one by position.
+    let wrong = |p: &Params, x: &[f64; 3], u: &[f64]| {
+        let mut f = by_name(p, x, u);
+        f[w1] += 2.0 * p.k1 * x[tw] / p.j1;
+        f
+    };
+    let r = verify_rhs(&Rigid, wrong, &opts).unwrap();
+    assert_eq!(failing(&r), [("speed(input)", None)]);
+    // And a typed hand Jacobian.
+    let jac = |p: &Params, x: &[f64; 3], _u: &[f64]| {
+        let d = p.j2 * p.r3 * p.r3 + p.j3 * p.r2 * p.r2;
+        let mut a = [[0.0; 3]; 3];
+        a[w1][w1] = -p.b1 / p.j1;
+        a[w1][tw] = -p.k1 / p.j1;
+        a[tw][w1] = 1.0;
+        a[tw][w3] = -p.r3 / p.r2;
+        a[w3][tw] = p.k1 * p.r2 * p.r3 / d;
+        a[w3][w3] = -p.r2 * p.r2 * (p.c3 + 3.0 * p.beta * x[w3] * x[w3]) / d;
+        a
+    };
+    assert!(verify_jacobian(&Rigid, jac, &opts).unwrap().passed);
 }

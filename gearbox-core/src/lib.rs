@@ -174,7 +174,8 @@ pub use step_metrics::{
 
 // --- checking hand derivations ---
 pub use verify::{
-    EquationCheck, VerifyError, VerifyOptions, VerifyReport, verify_jacobian, verify_rhs,
+    ByParams, ByValues, EquationCheck, HandJacobian, HandRhs, VerifyError, VerifyOptions,
+    VerifyReport, verify_jacobian, verify_rhs,
 };
 
 #[doc(no_inline)]

@@ -1,8 +1,10 @@
 //! Checking a generated model against equations derived by hand.
 //!
 //! A user who derived a train's state equations on paper writes them as a plain Rust
-//! function of `(params, x, u)` (parameters in [`ParamSet::INFO`] order, states in
-//! [`Model::STATES`] order, inputs in [`Model::INPUTS`] order) and asks [`verify_rhs`] to
+//! function of `(params, x, u)` (parameters as the train's typed struct, `p.k`, or as values
+//! in [`ParamSet::INFO`] order; states in [`Model::STATES`] order and inputs in
+//! [`Model::INPUTS`] order, by name with the variant's constants `x[Variant::SPEED_ROTOR]`,
+//! `u[Variant::INPUT_TORQUE]`) and asks [`verify_rhs`] to
 //! compare it with the generated right-hand side at many random samples;
 //! [`verify_jacobian`] does the same for a hand-derived Jacobian `∂f/∂x` against the exact
 //! dual-number one ([`jacobian_x`]). The [`VerifyReport`] names every equation (and, for
@@ -42,6 +44,13 @@
 //! let report = verify_rhs(&SpringMass, hand, &VerifyOptions::default()).expect("valid options");
 //! assert!(report.passed, "{report}");
 //! report.ok().unwrap();
+//!
+//! // The same with the parameters by name and the states by their generated constants.
+//! let typed = |p: &spring_mass::Params, x: &[f64; 2], u: &[f64]| {
+//!     let (w, theta) = (x[SpringMass::SPEED_ROTOR], x[SpringMass::DEFLECTION_SPRING]);
+//!     [(u[SpringMass::INPUT_TORQUE] - p.k * theta - p.c * w) / p.j, w]
+//! };
+//! assert!(verify_rhs(&SpringMass, typed, &VerifyOptions::default()).expect("valid options").passed);
 //!
 //! // A wrong sign on the spring torque is caught and named.
 //! let wrong = |p: &[f64], x: &[f64; 2], u: &[f64]| {
@@ -106,7 +115,6 @@ use nalgebra::SVector;
 
 use crate::Model;
 use crate::model::derivatives::jacobian_x;
-#[cfg(doc)]
 use crate::model::params::ParamSet;
 use compare::compare;
 use sampling::points;
@@ -119,14 +127,14 @@ use sampling::points;
 /// [`VerifyError::InvalidOptions`] if the options are out of range
 /// ([`VerifyOptions::check`]): a verification with no samples, or NaN ranges, would prove
 /// nothing. A mismatch is not an error here: it is in the report (see [`VerifyReport::ok`]).
-pub fn verify_rhs<M, const N: usize, F>(
+pub fn verify_rhs<M, const N: usize, F, How>(
     model: &M,
     hand: F,
     opts: &VerifyOptions,
 ) -> Result<VerifyReport, VerifyError>
 where
     M: Model<N>,
-    F: Fn(&[f64], &[f64; N], &[f64]) -> [f64; N],
+    F: HandRhs<M, N, How>,
 {
     opts.check()?;
     let pts = points::<M, N>(opts);
@@ -134,7 +142,7 @@ where
         .iter()
         .map(|pt| {
             let g = model.rhs(&pt.p, &pt.x, &pt.u);
-            let h = hand(&pt.p, &pt.x, &pt.u);
+            let h = hand.eval(&pt.p, &pt.x, &pt.u);
             g.into_iter().zip(h).collect()
         })
         .collect();
@@ -152,14 +160,14 @@ where
 /// # Errors
 /// [`VerifyError::InvalidOptions`] if the options are out of range
 /// ([`VerifyOptions::check`]).
-pub fn verify_jacobian<M, const N: usize, H>(
+pub fn verify_jacobian<M, const N: usize, H, How>(
     model: &M,
     hand: H,
     opts: &VerifyOptions,
 ) -> Result<VerifyReport, VerifyError>
 where
     M: Model<N>,
-    H: Fn(&[f64], &[f64; N], &[f64]) -> [[f64; N]; N],
+    H: HandJacobian<M, N, How>,
 {
     opts.check()?;
     let pts = points::<M, N>(opts);
@@ -167,7 +175,7 @@ where
         .iter()
         .map(|pt| {
             let (_, a) = jacobian_x(model, &pt.p, &SVector::from(pt.x), &pt.u);
-            let h = hand(&pt.p, &pt.x, &pt.u);
+            let h = hand.eval(&pt.p, &pt.x, &pt.u);
             (0..N * N)
                 .map(|k| (a[(k / N, k % N)], h[k / N][k % N]))
                 .collect()
@@ -185,4 +193,76 @@ where
         equations,
         opts,
     ))
+}
+
+/// The parameters of a hand derivation as values in declaration order: `|p: &[f64], x, u|`.
+#[derive(Clone, Copy, Debug)]
+pub enum ByValues {}
+
+/// The parameters of a hand derivation as the train's typed struct, fields by name:
+/// `|p: &drive::Params, x, u|`.
+#[derive(Clone, Copy, Debug)]
+pub enum ByParams {}
+
+/// A hand-derived right-hand side [`verify_rhs`] accepts: a function of `(params, x, u)`
+/// whose parameters are either the values in declaration order (`&[f64]`, [`ByValues`]) or
+/// the train's typed parameter struct (`&M::Params`, [`ByParams`]). States and inputs are
+/// indexed in [`Model::STATES`] and [`Model::INPUTS`] order, by name with the variant's
+/// generated constants (`x[Rigid::SPEED_MOTOR]`, `u[Rigid::INPUT_T_M]`). A closure names
+/// its parameter type (`|p: &[f64], x: &[f64; 3], u: &[f64]|` or `|p: &drive::Params, …|`):
+/// the two forms are told apart by it, so an unannotated `|p, x, u|` does not compile.
+pub trait HandRhs<M: Model<N>, const N: usize, How> {
+    /// The hand function at one sample.
+    fn eval(&self, p: &[f64], x: &[f64; N], u: &[f64]) -> [f64; N];
+}
+
+impl<M: Model<N>, const N: usize, F> HandRhs<M, N, ByValues> for F
+where
+    F: Fn(&[f64], &[f64; N], &[f64]) -> [f64; N],
+{
+    fn eval(&self, p: &[f64], x: &[f64; N], u: &[f64]) -> [f64; N] {
+        self(p, x, u)
+    }
+}
+
+impl<M: Model<N>, const N: usize, F> HandRhs<M, N, ByParams> for F
+where
+    F: Fn(&M::Params, &[f64; N], &[f64]) -> [f64; N],
+{
+    fn eval(&self, p: &[f64], x: &[f64; N], u: &[f64]) -> [f64; N] {
+        // The samples hold one value per declared parameter, so this cannot fail; a NaN
+        // result would be reported as a mismatch, never a panic.
+        match <M::Params as ParamSet>::from_values(p) {
+            Ok(params) => self(&params, x, u),
+            Err(_) => [f64::NAN; N],
+        }
+    }
+}
+
+/// A hand-derived Jacobian [`verify_jacobian`] accepts, with the parameters as values or as
+/// the typed struct (see [`HandRhs`]).
+pub trait HandJacobian<M: Model<N>, const N: usize, How> {
+    /// The hand Jacobian at one sample, row = equation, column = variable.
+    fn eval(&self, p: &[f64], x: &[f64; N], u: &[f64]) -> [[f64; N]; N];
+}
+
+impl<M: Model<N>, const N: usize, F> HandJacobian<M, N, ByValues> for F
+where
+    F: Fn(&[f64], &[f64; N], &[f64]) -> [[f64; N]; N],
+{
+    fn eval(&self, p: &[f64], x: &[f64; N], u: &[f64]) -> [[f64; N]; N] {
+        self(p, x, u)
+    }
+}
+
+impl<M: Model<N>, const N: usize, F> HandJacobian<M, N, ByParams> for F
+where
+    F: Fn(&M::Params, &[f64; N], &[f64]) -> [[f64; N]; N],
+{
+    fn eval(&self, p: &[f64], x: &[f64; N], u: &[f64]) -> [[f64; N]; N] {
+        match <M::Params as ParamSet>::from_values(p) {
+            Ok(params) => self(&params, x, u),
+            Err(_) => [[f64::NAN; N]; N],
+        }
+    }
 }

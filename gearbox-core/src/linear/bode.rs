@@ -102,19 +102,7 @@ pub fn auto_grid(tf: &TransferFunction, n: usize) -> Result<Vec<f64>, AnalysisEr
 /// Errors: [`AnalysisError::InvalidGrid`] for an empty grid or a frequency that is not finite
 /// and positive.
 pub fn bode(tf: &TransferFunction, w: &[f64]) -> Result<Bode, AnalysisError> {
-    const CTX: &str = "bode";
-    if w.is_empty() {
-        return Err(AnalysisError::InvalidGrid {
-            context: CTX,
-            reason: "the frequency grid is empty".into(),
-        });
-    }
-    if let Some(i) = w.iter().position(|&x| !(x.is_finite() && x > 0.0)) {
-        return Err(AnalysisError::InvalidGrid {
-            context: CTX,
-            reason: format!("frequencies must be finite and > 0; w[{i}] = {}", w[i]),
-        });
-    }
+    check_grid(w, "bode")?;
     let zeros = tf.zeros()?;
     let poles = tf.poles().to_vec();
     let k = tf.num().leading() / tf.den().leading();
@@ -129,8 +117,22 @@ pub fn bode(tf: &TransferFunction, w: &[f64]) -> Result<Bode, AnalysisError> {
         let principal = g.im.atan2(g.re).to_degrees();
         phase_deg.push(principal + 360.0 * ((cont - principal) / 360.0).round());
     }
+    Ok(assemble(w, &mag, mag_db, phase_deg, |w0, w1, w2| {
+        refine_peak(tf, w0, w1, w2)
+    }))
+}
+
+/// The [`Bode`] of a response on the grid `w`: the phase shifted by the multiple of 360°
+/// that puts its first value in `(−180°, 180°]`, and the grid's interior maxima of `mag`
+/// refined by `refine(w[i − 1], w[i], w[i + 1])`.
+pub(crate) fn assemble(
+    w: &[f64],
+    mag: &[f64],
+    mag_db: Vec<f64>,
+    mut phase_deg: Vec<f64>,
+    refine: impl Fn(f64, f64, f64) -> Resonance,
+) -> Bode {
     if let Some(&p0) = phase_deg.first() {
-        // Shift so the first value lies in (−180, 180].
         let shift = 360.0 * ((p0 - 180.0) / 360.0).ceil();
         if shift != 0.0 {
             phase_deg.iter_mut().for_each(|p| *p -= shift);
@@ -142,14 +144,31 @@ pub fn bode(tf: &TransferFunction, w: &[f64]) -> Result<Bode, AnalysisError> {
         .collect();
     let peaks = findpeaks(&finite_mag)
         .into_iter()
-        .map(|i| refine_peak(tf, w[i - 1], w[i], w[i + 1]))
+        .map(|i| refine(w[i - 1], w[i], w[i + 1]))
         .collect();
-    Ok(Bode {
+    Bode {
         w: w.to_vec(),
         mag_db,
         phase_deg,
         peaks,
-    })
+    }
+}
+
+/// A frequency grid must be non-empty, every frequency finite and positive.
+pub(crate) fn check_grid(w: &[f64], context: &'static str) -> Result<(), AnalysisError> {
+    if w.is_empty() {
+        return Err(AnalysisError::InvalidGrid {
+            context,
+            reason: "the frequency grid is empty".into(),
+        });
+    }
+    if let Some(i) = w.iter().position(|&x| !(x.is_finite() && x > 0.0)) {
+        return Err(AnalysisError::InvalidGrid {
+            context,
+            reason: format!("frequencies must be finite and > 0; w[{i}] = {}", w[i]),
+        });
+    }
+    Ok(())
 }
 
 /// `∠k + Σ∠(jω − zᵢ) − Σ∠(jω − pᵢ)` in degrees, each angle continuous in `ω`.

@@ -25,11 +25,10 @@
 use nalgebra::{Complex, DMatrix};
 
 use crate::error::AnalysisError;
-use crate::linear::bode::{Bode, Resonance, log_grid};
+use crate::linear::bode::{Bode, Resonance, assemble, check_grid, log_grid};
 use crate::linear::linearize::StateSpace;
 use crate::linear::transfer_function::TransferFunction;
 use crate::roots::brent::brent_root;
-use crate::step_metrics::findpeaks;
 
 type C64 = Complex<f64>;
 
@@ -188,26 +187,9 @@ impl FrequencyResponse {
             }
             phase_deg.push(unwrap_between(&g, wp, pp, w[k], principal(*v), 0));
         }
-        if let Some(&p0) = phase_deg.first() {
-            let shift = 360.0 * ((p0 - 180.0) / 360.0).ceil();
-            if shift != 0.0 {
-                phase_deg.iter_mut().for_each(|p| *p -= shift);
-            }
-        }
-        let finite_mag: Vec<f64> = mag
-            .iter()
-            .map(|&m| if m.is_finite() { m } else { f64::MAX })
-            .collect();
-        let peaks = findpeaks(&finite_mag)
-            .into_iter()
-            .map(|i| self.refine_peak(output, input, w[i - 1], w[i], w[i + 1]))
-            .collect();
-        Ok(Bode {
-            w: w.to_vec(),
-            mag_db,
-            phase_deg,
-            peaks,
-        })
+        Ok(assemble(w, &mag, mag_db, phase_deg, |w0, w1, w2| {
+            self.refine_peak(output, input, w0, w1, w2)
+        }))
     }
 
     /// Refine a grid maximum at `w1` (neighbours `w0 < w1 < w2`) to the root of the slope
@@ -253,22 +235,6 @@ fn unwrap_between<G: Fn(f64) -> C64>(
     let gm = g(wm);
     let pm = unwrap_between(g, w0, p0, wm, gm.im.atan2(gm.re).to_degrees(), depth + 1);
     unwrap_between(g, wm, pm, w1, p1, depth + 1)
-}
-
-fn check_grid(w: &[f64], context: &'static str) -> Result<(), AnalysisError> {
-    if w.is_empty() {
-        return Err(AnalysisError::InvalidGrid {
-            context,
-            reason: "the frequency grid is empty".into(),
-        });
-    }
-    if let Some(i) = w.iter().position(|&x| !(x.is_finite() && x > 0.0)) {
-        return Err(AnalysisError::InvalidGrid {
-            context,
-            reason: format!("frequencies must be finite and > 0; w[{i}] = {}", w[i]),
-        });
-    }
-    Ok(())
 }
 
 /// A default grid from the poles alone: `n` points over whole decades from one decade below

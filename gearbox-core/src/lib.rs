@@ -70,6 +70,8 @@ pub mod linear;
 pub mod model;
 pub mod ode;
 pub mod roots;
+#[cfg(feature = "serde")]
+pub mod serialize;
 pub mod signal;
 pub mod step_metrics;
 pub mod verify;

@@ -286,16 +286,16 @@ impl VariantVisitor for Visit<'_> {
                 "dc_gain": num(gains[(0, inp)]),
                 "grid": {"from": lo, "to": hi, "points": n, "auto": is_auto},
                 "w": b.w,
-                "mag_db": b.mag_db.iter().map(|&v| num(v)).collect::<Vec<_>>(),
-                "phase_deg": b.phase_deg.iter().map(|&v| num(v)).collect::<Vec<_>>(),
-                "peaks": b.peaks.iter().map(|p| json!({"w": p.w, "mag": p.mag, "mag_db": num(p.mag_db)})).collect::<Vec<_>>(),
+                "mag_db": b.mag_db,
+                "phase_deg": b.phase_deg,
+                "peaks": b.peaks,
                 "svg": a.svg.as_ref().map(|p| p.display().to_string()),
                 "channels": channels.iter().map(|(r, j, bj)| json!({
                     "input": M::INPUTS[*j], "output": M::OUTPUTS[outs[*r]],
                     "dc_gain": num(gains[(*r, *j)]),
-                    "mag_db": bj.mag_db.iter().map(|&v| num(v)).collect::<Vec<_>>(),
-                    "phase_deg": bj.phase_deg.iter().map(|&v| num(v)).collect::<Vec<_>>(),
-                    "peaks": bj.peaks.iter().map(|p| json!({"w": p.w, "mag": p.mag, "mag_db": num(p.mag_db)})).collect::<Vec<_>>(),
+                    "mag_db": bj.mag_db,
+                    "phase_deg": bj.phase_deg,
+                    "peaks": bj.peaks,
                 })).collect::<Vec<_>>(),
             }));
         }

@@ -28,7 +28,8 @@
 //!
 //! **Output.** Text: one row per value. `--json`: `model, variant, param, unit, input, at,
 //! scale ("linear" | "log"), from, to, state_names, state_units, points[]{value, equilibrium
-//! (the state vector), iterations, modes[]{wn, zeta, re, im, oscillatory}, undamped[]}`.
+//! (the state vector), iterations, modes[]{re, im, wn, zeta, wd, period, oscillatory},
+//! undamped[]}` (the points are [`gearbox::SweepPoint`] serialized).
 //! `--csv FILE`: a header row with units (`k_mesh [N/m],speed(input) [rad/s],…,undamped_1
 //! [rad/s],…,wn_1 [rad/s],zeta_1 [-],…`) and one row per value; a cell is empty where a
 //! point has fewer modes than the most at any point. `--svg FILE`: the undamped frequencies
@@ -50,7 +51,7 @@ use super::common::{self, ModelArgs, check_writable, write_file};
 use super::{CliError, print_json};
 use gearbox::Catalog;
 use gearbox::plot::{LINE_CHART_SIZE, LineChart, Series, line_chart};
-use gearbox::{DampedMode, Model, ParamSet, SweepPoint, VariantVisitor};
+use gearbox::{Model, ParamSet, SweepPoint, VariantVisitor};
 
 /// Largest sweep accepted.
 const MAX_POINTS: usize = 100_000;
@@ -423,7 +424,6 @@ impl VariantVisitor for Visit<'_> {
 
         let input = M::INPUTS.first().copied().unwrap_or("");
         if a.json {
-            let mj = |d: &DampedMode| json!({"wn": d.wn, "zeta": d.zeta, "re": d.pole.re, "im": d.pole.im, "oscillatory": d.oscillatory});
             return print_json(&json!({
                 "model": M::TRAIN, "variant": M::VARIANT,
                 "param": a.param, "unit": info.unit,
@@ -431,13 +431,7 @@ impl VariantVisitor for Visit<'_> {
                 "scale": if a.log { "log" } else { "linear" },
                 "from": a.from, "to": a.to,
                 "state_names": M::STATES.as_slice(), "state_units": M::STATE_UNITS.as_slice(),
-                "points": pts.iter().map(|p| json!({
-                    "value": p.value,
-                    "equilibrium": p.x.as_slice(),
-                    "iterations": p.iterations,
-                    "modes": p.modes.iter().map(mj).collect::<Vec<_>>(),
-                    "undamped": p.undamped,
-                })).collect::<Vec<_>>(),
+                "points": pts,
                 "csv": a.csv.as_ref().map(|p| p.display().to_string()),
                 "svg": a.svg.as_ref().map(|p| p.display().to_string()),
             }));

@@ -27,6 +27,7 @@ use crate::roots::brent::brent_root;
 use crate::step_metrics::findpeaks;
 
 /// One resonance peak.
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Resonance {
     /// Peak frequency (rad/s).
@@ -38,6 +39,7 @@ pub struct Resonance {
 }
 
 /// A frequency response on a grid.
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
 #[derive(Clone, Debug, PartialEq)]
 pub struct Bode {
     /// Frequencies (rad/s), as given.

@@ -270,9 +270,14 @@ pub fn undamped_modes(
 }
 
 /// One damped mode: a real pole or a conjugate pair (represented by its `Im > 0` member).
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct DampedMode {
-    /// The pole (`Im ≥ 0`).
+    /// The pole (`Im ≥ 0`); serialized as the keys `re` and `im`.
+    #[cfg_attr(
+        feature = "serde",
+        serde(flatten, with = "crate::serialize::complex_parts")
+    )]
     pub pole: Complex<f64>,
     /// Natural frequency `|p|` (rad/s).
     pub wn: f64,

@@ -17,11 +17,16 @@ use crate::model::Model;
 use crate::model::params::{ParamError, ParamSet};
 
 /// One value of the sweep.
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
 #[derive(Clone, Debug, PartialEq)]
 pub struct SweepPoint<const N: usize> {
     /// The parameter's value.
     pub value: f64,
-    /// The equilibrium there.
+    /// The equilibrium there (serialized as `equilibrium`, a list).
+    #[cfg_attr(
+        feature = "serde",
+        serde(rename = "equilibrium", serialize_with = "crate::serialize::vector")
+    )]
     pub x: SVector<f64, N>,
     /// Newton iterations of that equilibrium.
     pub iterations: usize,

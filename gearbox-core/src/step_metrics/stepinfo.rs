@@ -26,6 +26,7 @@ impl Default for StepInfoOptions {
 }
 
 /// MATLAB's `stepinfo` characteristics (field names as MATLAB's struct).
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct StepInfo {
     /// Time from the first crossing of `yinit + RT₁·(yfinal − yinit)` to the first crossing

@@ -90,10 +90,11 @@ fn num(v: f64) -> serde_json::Value {
 
 /// `metrics` of `simulate --json`: `stepinfo`, `period{pair, peaks}`, `report`.
 pub fn json(mx: &Metrics, y_final: f64) -> serde_json::Value {
+    // stepinfo's fields, and the final value it was measured against.
     let stepinfo = mx.stepinfo.map(|s| {
-        json!({"rise_time": s.rise_time, "transient_time": s.transient_time, "settling_time": s.settling_time,
-               "settling_min": s.settling_min, "settling_max": s.settling_max, "overshoot": s.overshoot,
-               "undershoot": s.undershoot, "peak": s.peak, "peak_time": s.peak_time, "steady_state": y_final})
+        let mut v = json!(s);
+        v["steady_state"] = json!(y_final);
+        v
     });
     let pair = mx.pair.map(|d| {
         json!({"period": 2.0 * std::f64::consts::PI / d.pole.im, "wn": d.wn, "zeta": d.zeta,

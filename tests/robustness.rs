@@ -257,6 +257,13 @@ fn two_hundred_bad_or_extreme_argument_sets() {
                 "{args:?}: stderr is not one line:\n{}",
                 o.stderr
             );
+            // A message says what is wrong, not only that something is: never clap's first
+            // line cut before the list it introduces.
+            let line = o.stderr.trim_end();
+            assert!(
+                !line.ends_with(':') && line.len() > "gearbox: ".len() + 10,
+                "{args:?}: a message that does not name the problem: {line:?}"
+            );
         }
         assert!(o.elapsed < BOUND, "{args:?} took {:?}", o.elapsed);
     }

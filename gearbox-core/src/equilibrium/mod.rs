@@ -129,7 +129,7 @@ pub fn equilibrium<M: Model<N>, const N: usize>(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::linear::linearize::test_models::{Rigid, TiltParams};
+    use crate::linear::test_models::{Rigid, TiltParams};
     use nalgebra::{Matrix1, Vector1, Vector3};
 
     /// Closed-form route: at equilibrium q1 = r q3 (r = R3/R2), K1 q2 = Tm − B1 q1, and

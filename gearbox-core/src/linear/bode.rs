@@ -224,7 +224,7 @@ mod tests {
     use super::*;
     use crate::equilibrium::{EquilibriumOptions, equilibrium};
     use crate::linear::linearize::linearize;
-    use crate::linear::linearize::test_models::{Rigid, TiltParams};
+    use crate::linear::test_models::{Rigid, TiltParams};
 
     fn second_order(zeta: f64, wn: f64) -> TransferFunction {
         TransferFunction::new(

@@ -115,7 +115,7 @@ mod tests {
     use super::*;
     use crate::equilibrium::{EquilibriumOptions, equilibrium};
     use crate::linear::linearize::linearize;
-    use crate::linear::linearize::test_models::{Rigid, TiltParams};
+    use crate::linear::test_models::{Rigid, TiltParams};
     use crate::linear::transfer_function::sig;
 
     fn c(re: f64, im: f64) -> Complex<f64> {

@@ -20,4 +20,6 @@ pub mod modal;
 pub mod parameter_sweep;
 pub mod polynomial;
 pub mod step_response;
+#[cfg(test)]
+pub(crate) mod test_models;
 pub mod transfer_function;

@@ -320,7 +320,7 @@ mod tests {
     use crate::Model;
     use crate::equilibrium::{EquilibriumOptions, equilibrium};
     use crate::linear::linearize::linearize;
-    use crate::linear::linearize::test_models::{Rigid, TiltParams};
+    use crate::linear::test_models::{Rigid, TiltParams};
     use crate::model::Spring;
     use crate::model::params::ParamSet;
 

@@ -153,7 +153,7 @@ mod tests {
     use super::*;
     use crate::equilibrium::{EquilibriumOptions, equilibrium};
     use crate::linear::linearize::linearize;
-    use crate::linear::linearize::test_models::{Rigid, TiltParams};
+    use crate::linear::test_models::{Rigid, TiltParams};
     use crate::step_metrics::{AccurateOptions, accurate, report};
 
     /// The linearised rigid tiltrotor at Tm_eq = 1 with the report's C = [1 0 −R3/R2].

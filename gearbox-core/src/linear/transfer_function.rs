@@ -241,7 +241,7 @@ mod tests {
     use super::*;
     use crate::equilibrium::{EquilibriumOptions, equilibrium};
     use crate::linear::linearize::linearize;
-    use crate::linear::linearize::test_models::{Rigid, TiltParams};
+    use crate::linear::test_models::{Rigid, TiltParams};
 
     /// The report's Table 4: the transfer function of the channel it built, `C = [1 0 −R3/R2]`
     /// (row 2 of A, the twist rate), at Tm_eq = 1.

@@ -30,6 +30,47 @@ pub enum Method {
     Rodas(RodasOptions),
 }
 
+impl Method {
+    /// MATLAB's ode45 with its defaults (rtol 1e-3, atol 1e-6), tolerances overridden
+    /// where given.
+    pub fn ode45(rtol: Option<f64>, atol: Option<f64>) -> Self {
+        let d = Ode45Options::matlab();
+        Method::Ode45(Ode45Options {
+            rtol: rtol.unwrap_or(d.rtol),
+            atol: atol.unwrap_or(d.atol),
+            ..d
+        })
+    }
+
+    /// Dormand–Prince with its defaults (rtol 1e-6, atol 1e-9), tolerances overridden
+    /// where given.
+    pub fn dopri5(rtol: Option<f64>, atol: Option<f64>) -> Self {
+        let d = Dopri5Options::default();
+        Method::Dopri5(Dopri5Options::with_tolerances(
+            rtol.unwrap_or(d.rtol),
+            atol.unwrap_or(d.atol),
+        ))
+    }
+
+    /// Rodas4 with its defaults (rtol 1e-6, atol 1e-9), tolerances overridden where given.
+    pub fn rodas(rtol: Option<f64>, atol: Option<f64>) -> Self {
+        let d = RodasOptions::default();
+        Method::Rodas(RodasOptions::with_tolerances(
+            rtol.unwrap_or(d.rtol),
+            atol.unwrap_or(d.atol),
+        ))
+    }
+
+    /// The relative and absolute tolerances.
+    pub fn tolerances(&self) -> (f64, f64) {
+        match self {
+            Method::Ode45(o) => (o.rtol, o.atol),
+            Method::Dopri5(o) => (o.rtol, o.atol),
+            Method::Rodas(o) => (o.rtol, o.atol),
+        }
+    }
+}
+
 /// Options of [`simulate`].
 #[derive(Clone, Debug, PartialEq)]
 pub struct SimOptions {

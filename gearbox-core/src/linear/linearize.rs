@@ -313,8 +313,8 @@ pub fn linearize_at_equilibrium<M: Model<N>, const N: usize>(
 
 #[cfg(test)]
 mod tests {
-    use crate::linear::test_models::{Rigid, TiltParams};
     use super::*;
+    use crate::linear::test_models::{Rigid, TiltParams};
     use crate::model::derivatives::energy_residual;
     use nalgebra::Vector3;
 

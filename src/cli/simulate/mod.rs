@@ -10,9 +10,8 @@ use super::common::{self, ModelArgs};
 use super::{CliError, print_json};
 use gearbox::Catalog;
 use gearbox::{
-    Dopri5Options, EquilibriumOptions, Method, Model, Ode45Options, ParamSet, RodasOptions, Signal,
-    SimOptions, SwitchMode, Trajectory, VariantVisitor, equilibrium, initial_state_from,
-    simulate as run_sim,
+    EquilibriumOptions, Method, Model, ParamSet, Signal, SimOptions, SwitchMode, Trajectory,
+    VariantVisitor, equilibrium, initial_state_from, simulate as run_sim,
 };
 
 /// The solvers `--solver` takes.
@@ -338,34 +337,11 @@ pub fn simulate<M: Model<N>, const N: usize>(m: M, a: &Args) -> Result<Run<N>, C
     let x0 = initial_state_from(&m, &p, &base, &initial)
         .map_err(|e| CliError::Usage(format!("--initial: {e}")))?;
     let method = match a.solver {
-        Solver::Ode45 => {
-            let d = Ode45Options::matlab();
-            Method::Ode45(Ode45Options {
-                rtol: a.rtol.unwrap_or(d.rtol),
-                atol: a.atol.unwrap_or(d.atol),
-                ..d
-            })
-        }
-        Solver::Dopri5 => {
-            let d = Dopri5Options::default();
-            Method::Dopri5(Dopri5Options::with_tolerances(
-                a.rtol.unwrap_or(d.rtol),
-                a.atol.unwrap_or(d.atol),
-            ))
-        }
-        Solver::Stiff => {
-            let d = RodasOptions::default();
-            Method::Rodas(RodasOptions::with_tolerances(
-                a.rtol.unwrap_or(d.rtol),
-                a.atol.unwrap_or(d.atol),
-            ))
-        }
+        Solver::Ode45 => Method::ode45(a.rtol, a.atol),
+        Solver::Dopri5 => Method::dopri5(a.rtol, a.atol),
+        Solver::Stiff => Method::rodas(a.rtol, a.atol),
     };
-    let (rtol, atol) = match &method {
-        Method::Ode45(o) => (o.rtol, o.atol),
-        Method::Dopri5(o) => (o.rtol, o.atol),
-        Method::Rodas(o) => (o.rtol, o.atol),
-    };
+    let (rtol, atol) = method.tolerances();
     let opts = SimOptions {
         method,
         ..SimOptions::default()

@@ -5,8 +5,8 @@
 use gearbox::models::{driveline, shaft200, tiltrotor};
 use gearbox::nalgebra::{Complex, DMatrix, SVector};
 use gearbox::{
-    EquilibriumOptions, FrequencyResponse, Model, ParamSet, TransferFunction, bode, equilibrium,
-    linearize, log_grid,
+    EquilibriumOptions, FrequencyResponse, Model, ParamSet, TransferFunction, bode,
+    linearize_at_equilibrium, log_grid,
 };
 
 use crate::common::{json, num, nums, succeeds};
@@ -55,25 +55,13 @@ fn state_space_and_transfer_function_routes_agree_on_the_tiltrotor() {
     for compliant in [false, true] {
         let p = tiltrotor::Params::default();
         let (ss, w) = if compliant {
-            let eq = equilibrium(
-                &tiltrotor::Compliant,
-                &p,
-                &[1.0],
-                &EquilibriumOptions::default(),
-            )
-            .unwrap();
-            let ss = linearize(&tiltrotor::Compliant, &p, &eq.x, &[1.0], "twist").unwrap();
-            (ss, log_grid(0.1, 1e5, 400).unwrap())
+            let opts = EquilibriumOptions::default();
+            let lin = linearize_at_equilibrium(&tiltrotor::Compliant, &p, &[1.0], "twist", &opts);
+            (lin.unwrap().1, log_grid(0.1, 1e5, 400).unwrap())
         } else {
-            let eq = equilibrium(
-                &tiltrotor::Rigid,
-                &p,
-                &[1.0],
-                &EquilibriumOptions::default(),
-            )
-            .unwrap();
-            let ss = linearize(&tiltrotor::Rigid, &p, &eq.x, &[1.0], "twist").unwrap();
-            (ss, log_grid(0.1, 1000.0, 400).unwrap())
+            let opts = EquilibriumOptions::default();
+            let lin = linearize_at_equilibrium(&tiltrotor::Rigid, &p, &[1.0], "twist", &opts);
+            (lin.unwrap().1, log_grid(0.1, 1000.0, 400).unwrap())
         };
         let by_tf = bode(&TransferFunction::from_state_space(&ss).unwrap(), &w).unwrap();
         let fr = FrequencyResponse::new(&ss)
@@ -114,14 +102,8 @@ fn state_space_and_transfer_function_routes_agree_on_the_tiltrotor() {
     let v = json(&["bode", "tiltrotor", "--at", "1", "--json"]);
     let w = nums(&v["w"]);
     let p = tiltrotor::Params::default();
-    let eq = equilibrium(
-        &tiltrotor::Rigid,
-        &p,
-        &[1.0],
-        &EquilibriumOptions::default(),
-    )
-    .unwrap();
-    let ss = linearize(&tiltrotor::Rigid, &p, &eq.x, &[1.0], "twist").unwrap();
+    let opts = EquilibriumOptions::default();
+    let (_, ss) = linearize_at_equilibrium(&tiltrotor::Rigid, &p, &[1.0], "twist", &opts).unwrap();
     let by_tf = bode(&TransferFunction::from_state_space(&ss).unwrap(), &w).unwrap();
     for (k, m) in nums(&v["mag_db"]).iter().enumerate() {
         assert!((m - by_tf.mag_db[k]).abs() < 1e-9);

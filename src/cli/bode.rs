@@ -45,8 +45,8 @@ use super::{CliError, print_json};
 use gearbox::Catalog;
 use gearbox::plot::{BODE_CHART_SIZE, bode_chart};
 use gearbox::{
-    Bode, EquilibriumOptions, FrequencyResponse, Model, StateSpace, TransferFunction,
-    VariantVisitor, auto_grid, dc_gains, equilibrium, linearize_outputs, log_grid, pole_grid,
+    Bode, EquilibriumOptions, FrequencyResponse, Model, TransferFunction, VariantVisitor,
+    auto_grid, dc_gains, equilibrium, linearize_outputs, log_grid, pole_grid,
 };
 
 /// Default number of grid frequencies.
@@ -196,13 +196,7 @@ impl VariantVisitor for Visit<'_> {
         let gains = dc_gains(&ss).map_err(failed)?;
         // The primary channel's transfer function, where asked and representable.
         let (tf, tf_error) = if N <= TF_MAX_STATES || a.tf {
-            let siso = StateSpace::new(
-                ss.a.clone(),
-                ss.b.columns(inp, 1).into_owned(),
-                ss.c.rows(0, 1).into_owned(),
-                ss.d.view((0, inp), (1, 1)).into_owned(),
-            )
-            .map_err(failed)?;
+            let siso = ss.channel(0, inp).map_err(failed)?;
             match TransferFunction::from_state_space(&siso) {
                 Ok(tf) => (Some(tf), None),
                 Err(e) => (None, Some(e.to_string())),

@@ -10,8 +10,8 @@ use super::common::{self, ModelArgs};
 use super::{CliError, print_json};
 use gearbox::Catalog;
 use gearbox::{
-    EquilibriumOptions, Model, Normalization, StateSpace, TransferFunction, VariantVisitor, damp,
-    dc_gains, dominant, equilibrium, linearize_outputs, undamped_modes,
+    EquilibriumOptions, Model, Normalization, TransferFunction, VariantVisitor, damp, dc_gains,
+    dominant, equilibrium, linearize_outputs, undamped_modes,
 };
 
 /// Models of more states than this get a summary as text (`--all` prints everything).
@@ -104,14 +104,9 @@ impl VariantVisitor for Visit<'_> {
             if ss.n_inputs() == 0 {
                 Err("the model has no input".to_string())
             } else {
-                StateSpace::new(
-                    ss.a.clone(),
-                    ss.b.columns(0, 1).into_owned(),
-                    ss.c.rows(0, 1).into_owned(),
-                    ss.d.view((0, 0), (1, 1)).into_owned(),
-                )
-                .and_then(|siso| TransferFunction::from_state_space(&siso))
-                .map_err(|e| e.to_string())
+                ss.channel(0, 0)
+                    .and_then(|siso| TransferFunction::from_state_space(&siso))
+                    .map_err(|e| e.to_string())
             }
         } else {
             Err(format!(

@@ -277,12 +277,7 @@ pub fn dc_gains(ss: &StateSpace) -> Result<DMatrix<f64>, AnalysisError> {
             if ss.n_states() <= TF_FALLBACK_MAX_STATES {
                 for i in 0..p {
                     for j in 0..m {
-                        let channel = StateSpace::new(
-                            ss.a.clone(),
-                            ss.b.columns(j, 1).into_owned(),
-                            ss.c.rows(i, 1).into_owned(),
-                            ss.d.view((i, j), (1, 1)).into_owned(),
-                        )?;
+                        let channel = ss.channel(i, j)?;
                         if let Ok(tf) = TransferFunction::from_state_space(&channel) {
                             g[(i, j)] = tf.dc_gain();
                         }
@@ -453,13 +448,7 @@ mod tests {
         let w = log_grid(0.05, 50.0, 60).unwrap();
         for i in 0..2 {
             for j in 0..2 {
-                let ch = StateSpace::new(
-                    ss.a.clone(),
-                    ss.b.columns(j, 1).into_owned(),
-                    ss.c.rows(i, 1).into_owned(),
-                    ss.d.view((i, j), (1, 1)).into_owned(),
-                )
-                .unwrap();
+                let ch = ss.channel(i, j).unwrap();
                 let tf = TransferFunction::from_state_space(&ch).unwrap();
                 let by_tf = bode(&tf, &w).unwrap();
                 let by_ss = fr.bode(i, j, &w).unwrap();

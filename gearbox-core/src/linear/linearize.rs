@@ -156,6 +156,27 @@ impl StateSpace {
         }
     }
 
+    /// The SISO channel `input → output`: the same `A`, column `input` of `B`, row `output`
+    /// of `C`, entry `(output, input)` of `D`.
+    ///
+    /// Errors: [`AnalysisError::Dimension`] for a channel the model lacks.
+    pub fn channel(&self, output: usize, input: usize) -> Result<Self, AnalysisError> {
+        if output >= self.n_outputs() || input >= self.n_inputs() {
+            return Err(AnalysisError::Dimension {
+                context: "StateSpace::channel",
+                what: "channel",
+                got: format!("output {output}, input {input}"),
+                expected: format!("output < {}, input < {}", self.n_outputs(), self.n_inputs()),
+            });
+        }
+        Self::new(
+            self.a.clone(),
+            self.b.columns(input, 1).into_owned(),
+            self.c.rows(output, 1).into_owned(),
+            self.d.view((output, input), (1, 1)).into_owned(),
+        )
+    }
+
     /// The same dynamics with another output: `C` and `D` replaced (e.g. the report's
     /// `C = [1 0 −R3/R2]`, or the twist `C = [0 1 0]`).
     pub fn with_output(&self, c: DMatrix<f64>, d: DMatrix<f64>) -> Result<Self, AnalysisError> {

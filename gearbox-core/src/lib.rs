@@ -17,6 +17,7 @@
 //! | [`signal`](mod@signal) | input signals `u(t)` |
 //! | [`hybrid`](mod@hybrid) | simulation with switching elements: modes, constraint torques, events |
 //! | [`equilibrium`](mod@equilibrium) | equilibria by damped Newton, also in a mode |
+//! | [`campbell`](mod@campbell) | shaft and mesh orders, operating points at a speed, Campbell diagrams and critical speeds |
 //! | [`linear`](mod@linear) | linearisation, transfer functions, polynomials, Bode, damping, modes, linear step responses |
 //! | [`step_metrics`](mod@step_metrics) | metrics of a step response: the report's, MATLAB's `stepinfo`, accurate ones |
 //! | [`verify`](mod@verify) | a model checked against equations derived by hand |
@@ -62,6 +63,7 @@
 //! ```
 
 // One folder per job (each `mod.rs` says what lives there).
+pub mod campbell;
 pub mod equilibrium;
 pub mod error;
 pub mod hybrid;
@@ -122,7 +124,8 @@ pub use model::initial::{InitialError, initial_state, initial_state_from};
 pub use model::params::{ParamError, ParamInfo, ParamKind, ParamSet};
 pub use model::{
     Equations, MAX_SWITCHES, Model, Phase, Power, Spring, Structure, SwitchInfo, SwitchKind,
-    SwitchMode, SwitchValues, TrainInfo, VariantInfo, VariantVisitor,
+    SwitchMode, SwitchValues, ToothedKind, ToothedMesh, TrainInfo, VariantInfo, VariantVisitor,
+    mesh_frequencies,
 };
 
 // --- solvers ---
@@ -145,6 +148,10 @@ pub use hybrid::{
 };
 
 // --- equilibria and linear analysis ---
+pub use campbell::{
+    Campbell, CampbellOptions, CampbellPoint, Crossing, Excitation, ExcitationKind, OperatingPoint,
+    campbell, operating_point,
+};
 pub use equilibrium::{
     Equilibrium, EquilibriumOptions, consistent_equilibrium, equilibrium, equilibrium_in_mode,
     newton,
@@ -198,7 +205,7 @@ pub mod __private {
     };
     pub use crate::model::{
         Equations, Model, Phase, Power, Spring, Structure, SwitchInfo, SwitchKind, SwitchMode,
-        SwitchValues, TrainInfo, VariantInfo, VariantVisitor,
+        SwitchValues, ToothedKind, ToothedMesh, TrainInfo, VariantInfo, VariantVisitor,
     };
     pub use core::{
         clone::Clone, default::Default, fmt::Debug, marker::Copy, option::Option, result::Result,

@@ -136,6 +136,8 @@ pub struct Mesh {
     /// `on HOUSING`: the body carrying both gear axes (a gearbox housing on a flexible
     /// mount, a planet carrier); `None` for axes fixed in the frame.
     pub carrier: Option<Ident>,
+    /// Properties of the mesh itself (`teeth: ZA -> ZB`), beside its treatments.
+    pub fields: Vec<Field>,
     pub treatments: Vec<Treatment>,
 }
 

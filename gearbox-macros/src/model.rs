@@ -195,6 +195,22 @@ impl Treated {
     }
 }
 
+/// A contact with tooth counts (a mesh, or the sun–planet and ring–planet meshes of a
+/// planetary set): its mesh frequency is `teeth · |Ω_gear − Ω_housing|` (rad/s), the rate at
+/// which teeth of `gear` pass the contact.
+pub struct Toothed {
+    pub name: String,
+    pub kind: TreatedKind,
+    /// The gear whose teeth are counted (`None`: ground) and its tooth count (a value).
+    pub gear: Option<usize>,
+    pub teeth: usize,
+    /// The other gear (the ring of a planetary set) and its tooth count.
+    pub other: Option<usize>,
+    pub other_teeth: usize,
+    /// The body carrying the gear axes (a planet carrier, a housing); `None`: the frame.
+    pub housing: Option<usize>,
+}
+
 pub struct Torque {
     pub input: usize,
     pub body: usize,
@@ -282,6 +298,8 @@ pub struct Train {
     pub outputs: Vec<Output>,
     pub decls: Vec<VariantDecl>,
     pub directions: Vec<Direction>,
+    /// Meshes and planetary sets with tooth counts, in declaration order.
+    pub toothed: Vec<Toothed>,
 }
 
 /// Number of parameter samples used for numeric checks (defaults + perturbed sets).

@@ -241,11 +241,16 @@ impl Parse for Item {
                 None
             };
             let mut treatments = Vec::new();
+            let mut fields = Vec::new();
             if input.peek(syn::token::Brace) {
                 let content;
                 braced!(content in input);
                 while !content.is_empty() {
-                    treatments.push(parse_treatment(&content)?);
+                    if content.peek(Ident) && content.peek2(Token![:]) && !content.peek2(Token![::]) {
+                        fields.push(parse_property(&content)?);
+                    } else {
+                        treatments.push(parse_treatment(&content)?);
+                    }
                     if content.is_empty() {
                         break;
                     }
@@ -264,6 +269,7 @@ impl Parse for Item {
                 rb,
                 sign,
                 carrier,
+                fields,
                 treatments,
             }))
         } else if lookahead.peek(kw::friction) {
@@ -363,6 +369,60 @@ fn parse_switch(input: ParseStream) -> syn::Result<Switch> {
 }
 
 /// A treatment: its name, then its properties in braces if it has any.
+/// A property `key: value` of a mesh or gear set; `teeth: ZA -> ZB` (the tooth counts of
+/// the two gears, in the order the mesh or set names them) is kept as the tuple `(ZA, ZB)`.
+fn parse_property(content: ParseStream) -> syn::Result<Field> {
+    let key: Ident = content.parse()?;
+    content.parse::<Token![:]>()?;
+    let value: Expr = if key == "teeth" {
+        // `ZA -> ZB`: the expression parser would read `ZA -` as a subtraction.
+        let first: proc_macro2::TokenStream = content.step(|cursor| {
+            let mut rest = *cursor;
+            let mut out = proc_macro2::TokenStream::new();
+            while let Some((tt, next)) = rest.token_tree() {
+                if let proc_macro2::TokenTree::Punct(p) = &tt
+                    && p.as_char() == '-'
+                    && p.spacing() == proc_macro2::Spacing::Joint
+                    && matches!(next.punct(), Some((q, _)) if q.as_char() == '>')
+                {
+                    return Ok((out, rest));
+                }
+                if let proc_macro2::TokenTree::Punct(p) = &tt
+                    && p.as_char() == ','
+                {
+                    return Ok((out, rest));
+                }
+                out.extend([tt]);
+                rest = next;
+            }
+            Ok((out, rest))
+        })?;
+        syn::parse2(first)?
+    } else {
+        content.parse()?
+    };
+    let value = if key == "teeth" && content.peek(Token![->]) {
+        let arrow = content.parse::<Token![->]>()?;
+        let second: Expr = content.parse()?;
+        let mut elems = Punctuated::new();
+        elems.push_value(value);
+        elems.push_punct(Token![,](arrow.spans[0]));
+        elems.push_value(second);
+        Expr::Tuple(syn::ExprTuple {
+            attrs: Vec::new(),
+            paren_token: syn::token::Paren(arrow.spans[0]),
+            elems,
+        })
+    } else {
+        value
+    };
+    Ok(Field {
+        key,
+        value,
+        shared: None,
+    })
+}
+
 fn parse_treatment(input: ParseStream) -> syn::Result<Treatment> {
     let kind: Ident = input.parse()?;
     let fields = if input.peek(syn::token::Brace) {
@@ -391,14 +451,7 @@ fn parse_set(input: ParseStream) -> syn::Result<GearSet> {
     let mut treatments = Vec::new();
     while !content.is_empty() {
         if content.peek(Ident) && content.peek2(Token![:]) && !content.peek2(Token![::]) {
-            let key: Ident = content.parse()?;
-            content.parse::<Token![:]>()?;
-            let value: Expr = content.parse()?;
-            fields.push(Field {
-                key,
-                value,
-                shared: None,
-            });
+            fields.push(parse_property(&content)?);
         } else {
             treatments.push(parse_treatment(&content)?);
         }

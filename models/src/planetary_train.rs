@@ -21,6 +21,10 @@ gearbox_core::gear_train! {
         param r_s = 0.025;
         /// Ring pitch radius [m]
         param r_r = 0.1;
+        /// Sun tooth count (module 2 mm: r_s = m·z_s/2) [1]
+        param z_s = 25.0;
+        /// Ring tooth count (module 2 mm: r_r = m·z_r/2) [1]
+        param z_r = 100.0;
         /// Pressure angle of the meshes (20°) [rad]
         param alpha = 0.3490658503988659;
         /// Sun–planet mesh stiffness along the line of action [N/m]
@@ -54,6 +58,7 @@ gearbox_core::gear_train! {
         planetary stage {
             sun: sun(r_s), ring: ground(r_r), carrier: carrier,
             planets: 3, planet_inertia: j_p, planet_mass: m_p,
+            teeth: z_s -> z_r,
             rigid,
             compliant {
                 sun_stiffness: k_sp, sun_damping: c_sp,

@@ -248,3 +248,39 @@ pub fn check_writable(flag: &str, path: &Path) -> Result<(), CliError> {
 pub fn write_file(path: &Path, bytes: &[u8]) -> Result<(), CliError> {
     gearbox::output::write_atomic(path, bytes).map_err(|e| CliError::Failed(e.to_string()))
 }
+
+/// A range `A..B` of a flag (`--range 100..3000`): two finite numbers, `A < B`.
+pub fn range(flag: &str, s: &str) -> Result<(f64, f64), CliError> {
+    let bad = || CliError::Usage(format!("{flag} expects A..B (two numbers, A < B), got `{s}`"));
+    let (a, b) = s.split_once("..").ok_or_else(bad)?;
+    let (a, b): (f64, f64) = (
+        a.trim().parse().map_err(|_| bad())?,
+        b.trim().parse().map_err(|_| bad())?,
+    );
+    if !(a.is_finite() && b.is_finite() && a < b) {
+        return Err(bad());
+    }
+    Ok((a, b))
+}
+
+/// The index of input `name` of `M`, or the first input when `None`.
+pub fn input_index<M: Model<N>, const N: usize>(
+    flag: &str,
+    name: Option<&str>,
+) -> Result<usize, CliError> {
+    match name {
+        None if M::INPUTS.is_empty() => Err(CliError::Usage(format!(
+            "model `{}` has no input to drive it",
+            M::TRAIN
+        ))),
+        None => Ok(0),
+        Some(n) => M::INPUTS.iter().position(|i| *i == n).ok_or_else(|| {
+            CliError::Usage(format!(
+                "{flag} {n}: model `{}` has no input `{n}`{} (inputs: {})",
+                M::TRAIN,
+                gearbox::catalog::hint(n, M::INPUTS),
+                M::INPUTS.join(", ")
+            ))
+        }),
+    }
+}

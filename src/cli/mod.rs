@@ -46,6 +46,7 @@ macro_rules! outln {
 
 mod bench;
 mod bode;
+mod campbell;
 mod common;
 mod conformance;
 mod equations;
@@ -85,6 +86,8 @@ pub enum Command {
     Bode(bode::Args),
     /// Sweep a parameter: equilibrium, natural frequencies and damping at each value.
     Sweep(sweep::Args),
+    /// Campbell diagram: natural frequencies against a body's speed, shaft and mesh orders, critical speeds.
+    Campbell(campbell::Args),
     /// Reproduce the report's tables (report-compatible) beside the corrected analysis.
     Report(report::Args),
     /// Measure the solvers and the report computation on this machine.
@@ -244,6 +247,7 @@ pub fn run<C: Catalog>(cli: Cli, catalog: &C) -> Result<(), CliError> {
         Command::Linearize(a) => linearize::run(a, catalog),
         Command::Bode(a) => bode::run(a, catalog),
         Command::Sweep(a) => sweep::run(a, catalog),
+        Command::Campbell(a) => campbell::run(a, catalog),
         Command::Report(a) => report::run(a),
         Command::Bench(a) => bench::run(a),
         Command::Conformance(a) => conformance::run(a),

@@ -8,7 +8,8 @@
 //! * [`params`]: the generated parameter sets ([`ParamSet`](params::ParamSet)) and their
 //!   validation;
 //! * [`derivatives`]: exact Jacobians and sensitivities through num-dual;
-//! * [`initial`]: initial states by name (`speed(BODY)`, `deflection(ELEMENT)`).
+//! * [`initial`]: initial states by name (`speed(BODY)`, `deflection(ELEMENT)`);
+//! * [`toothed`]: tooth counts and mesh frequencies.
 
 pub mod catalog;
 pub mod derivatives;
@@ -17,9 +18,11 @@ pub mod initial;
 pub mod params;
 pub mod structure;
 pub mod switches;
+pub mod toothed;
 pub mod variant;
 
 pub use info::{Equations, TrainInfo, VariantInfo, VariantVisitor};
 pub use structure::{Spring, Structure};
 pub use switches::{MAX_SWITCHES, Phase, SwitchInfo, SwitchKind, SwitchMode, SwitchValues};
+pub use toothed::{ToothedKind, ToothedMesh, mesh_frequencies};
 pub use variant::{Model, Power};

@@ -77,6 +77,13 @@ pub trait Model<const N: usize>: Copy + Default + core::fmt::Debug + Send + Sync
         Vec::new()
     }
 
+    /// The meshes and planetary sets declared with tooth counts, at parameters `p` (see
+    /// [`mesh_frequencies`](super::toothed::mesh_frequencies)); empty without any.
+    fn meshes(&self, p: &[f64]) -> Vec<super::toothed::ToothedMesh> {
+        let _ = p;
+        Vec::new()
+    }
+
     /// The switching elements (clutches, brakes, freewheels, lossy meshes, backlash
     /// contacts), in declaration order; empty for a smooth model.
     const SWITCHES: &'static [SwitchInfo] = &[];

@@ -120,6 +120,40 @@ fn quantities(train: &Train, v: &Variant) -> TokenStream {
     quote!(#krate::__private::Vec::from([#(#rows),*]))
 }
 
+/// The toothed contacts at the parameters (f64 code).
+fn toothed(train: &Train) -> TokenStream {
+    let krate = &train.krate;
+    let body = |b: Option<usize>| match b {
+        Some(b) => {
+            let n = train.body_name(b);
+            quote!(::core::option::Option::Some(#n))
+        }
+        None => quote!(::core::option::Option::None),
+    };
+    let rows = train.toothed.iter().map(|t| {
+        let name = &t.name;
+        let kind = match t.kind {
+            crate::model::TreatedKind::Planetary => quote!(#krate::__private::ToothedKind::Planetary),
+            _ => quote!(#krate::__private::ToothedKind::Mesh),
+        };
+        let (gear, other, housing) = (body(t.gear), body(t.other), body(t.housing));
+        let (za, zb) = (
+            train.value_sym(t.teeth).code(),
+            train.value_sym(t.other_teeth).code(),
+        );
+        quote!(#krate::__private::ToothedMesh {
+            name: #name,
+            kind: #kind,
+            gear: #gear,
+            teeth: #za,
+            other: #other,
+            other_teeth: #zb,
+            housing: #housing,
+        })
+    });
+    quote!(#krate::__private::Vec::from([#(#rows),*]))
+}
+
 /// `speed(g_in)` as `SPEED_G_IN`: upper case, every run of other characters one `_`.
 fn constant_name(prefix: &str, name: &str) -> String {
     let mut out = String::from(prefix);
@@ -287,6 +321,18 @@ pub fn variant(train: &Train, v: &Variant) -> TokenStream {
     };
     let structure = structure(train, v);
     let quantities = quantities(train, v);
+    let meshes = if train.toothed.is_empty() {
+        TokenStream::new()
+    } else {
+        let list = toothed(train);
+        quote! {
+            fn meshes(&self, p: &[f64]) -> #krate::__private::Vec<#krate::__private::ToothedMesh> {
+                type D = f64;
+                #params #values
+                #list
+            }
+        }
+    };
     let doc = if v.doc.is_empty() {
         format!(
             "Variant `{}` of `{}`: {}.",
@@ -365,6 +411,8 @@ pub fn variant(train: &Train, v: &Variant) -> TokenStream {
                 #params #values #states #ratios
                 #quantities
             }
+
+            #meshes
 
             fn structure(&self, p: &[f64]) -> #krate::__private::Structure {
                 type D = f64;

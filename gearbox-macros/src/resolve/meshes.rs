@@ -7,8 +7,8 @@ use super::{Names, body_or_ground, field_value, fields, value};
 use crate::ast;
 use crate::ctxt::Ctxt;
 use crate::model::{
-    Contribution, Direction, ElemKind, Element, LossySpec, ParamKind, Train, Treated, TreatedKind,
-    Treatment,
+    Contribution, Direction, ElemKind, Element, LossySpec, ParamKind, Toothed, Train, Treated,
+    TreatedKind, Treatment,
 };
 use crate::sym::Sym;
 
@@ -179,6 +179,18 @@ pub(super) fn mesh(
             cx.error_spanned_by(e, "a radius must be an arithmetic expression of parameters and numbers (+ - * /, powi, sqrt): the macro evaluates it to check the train");
         }
     }
+    let props = fields(cx, &m.fields, &["teeth"], "a mesh (its treatments follow)");
+    let teeth = props.get("teeth").and_then(|f| {
+        super::teeth::teeth(
+            train,
+            names,
+            cx,
+            &f.value,
+            &format!("mesh `{name}`"),
+            (&m.a.to_string(), &m.b.to_string()),
+            (ra, rb),
+        )
+    });
     let sigma = match &m.sign {
         Some(s) if s == "external" => -1.0,
         _ => 1.0,
@@ -211,6 +223,20 @@ pub(super) fn mesh(
     }
     if treatments.is_empty() {
         return;
+    }
+    if let Some((za, zb)) = teeth {
+        super::teeth::record(
+            train,
+            Toothed {
+                name: name.clone(),
+                kind: TreatedKind::Mesh,
+                gear: Some(a),
+                teeth: za,
+                other: Some(b),
+                other_teeth: zb,
+                housing: carrier,
+            },
+        );
     }
     // w = ra·(e_a − e_c) − σ·rb·(e_b − e_c): the mesh deflection along the line of action,
     // with the gear angles measured relative to the housing `c` (ground when absent).

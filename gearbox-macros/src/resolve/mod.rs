@@ -8,6 +8,7 @@
 //! * `meshes.rs`: gear meshes and the treatments of a gear contact;
 //! * `sets/`: planetary sets and differentials;
 //! * `switches.rs`: clutches, brakes, freewheels;
+//! * `teeth.rs`: tooth counts of meshes and planetary sets;
 //! * `outputs.rs`: output expressions as linear combinations.
 
 mod elements;
@@ -16,6 +17,7 @@ mod outputs;
 mod sets;
 mod springs;
 mod switches;
+pub(crate) mod teeth;
 
 use std::cell::RefCell;
 use std::collections::{HashMap, HashSet};
@@ -91,6 +93,7 @@ pub fn resolve(input: &ast::Input, cx: &Ctxt) -> Train {
         outputs: Vec::new(),
         decls: Vec::new(),
         directions: Vec::new(),
+        toothed: Vec::new(),
     };
     let mut names = Names {
         params: HashMap::new(),

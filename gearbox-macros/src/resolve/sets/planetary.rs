@@ -50,6 +50,7 @@ pub(in crate::resolve) fn planetary(
             "planets",
             "planet_inertia",
             "planet_mass",
+            "teeth",
         ],
         "a planetary set",
     );
@@ -109,6 +110,18 @@ pub(in crate::resolve) fn planetary(
         }
         _ => None,
     };
+    let teeth = match (f.get("teeth"), &radii) {
+        (Some(t), Some((vs, vr, _, _))) => crate::resolve::teeth::teeth(
+            train,
+            names,
+            cx,
+            &t.value,
+            &format!("planetary set `{name}`"),
+            ("sun", "ring"),
+            (*vs, *vr),
+        ),
+        _ => None,
+    };
     let treatments = planetary_treatments(train, names, cx, s, &name);
     let (Some((bs, _, ids)), Some((br, _, idr)), Some((bc, idc)), Some(n), Some(jp), Some(mp)) =
         (sun, ring, carrier, n, jp, mp)
@@ -120,6 +133,20 @@ pub(in crate::resolve) fn planetary(
     };
     if !distinct_members(cx, &s.name, &[(bs, &ids), (br, &idr), (bc, &idc)]) {
         return;
+    }
+    if let Some((zs, zr)) = teeth {
+        crate::resolve::teeth::record(
+            train,
+            crate::model::Toothed {
+                name: name.clone(),
+                kind: crate::model::TreatedKind::Planetary,
+                gear: bs,
+                teeth: zs,
+                other: br,
+                other_teeth: zr,
+                housing: bc,
+            },
+        );
     }
     let span = s.name.span();
     let rp_expr: Expr = parse_quote_spanned!(span=> ((#rr) - (#rs)) / 2.0);

@@ -18,6 +18,7 @@
 //! | [`hybrid`](mod@hybrid) | simulation with switching elements: modes, constraint torques, events |
 //! | [`equilibrium`](mod@equilibrium) | equilibria by damped Newton, also in a mode |
 //! | [`linear`](mod@linear) | linearisation, transfer functions, polynomials, Bode, damping, modes, linear step responses |
+//! | [`periodic`](mod@periodic) | periodic steady states by shooting, Floquet multipliers and stability, harmonics, continuation |
 //! | [`step_metrics`](mod@step_metrics) | metrics of a step response: the report's, MATLAB's `stepinfo`, accurate ones |
 //! | [`verify`](mod@verify) | a model checked against equations derived by hand |
 //! | [`linalg`](mod@linalg), [`roots`](mod@roots) | LU, elimination, eigenvalues; Brent and Illinois root finders |
@@ -69,6 +70,7 @@ pub mod linalg;
 pub mod linear;
 pub mod model;
 pub mod ode;
+pub mod periodic;
 pub mod roots;
 #[cfg(feature = "serde")]
 pub mod serialize;
@@ -166,6 +168,14 @@ pub use linear::parameter_sweep::{SweepError, SweepPoint, parameter_sweep, sweep
 pub use linear::polynomial::Polynomial;
 pub use linear::step_response::{StepResponse, matlab_step_grid, report_step, step_response, zoh};
 pub use linear::transfer_function::TransferFunction;
+
+// --- periodic steady states ---
+pub use periodic::{
+    ContinuationPoint, Fourier, Harmonic, OrbitSamples, Period, PeriodicError, PeriodicOrbit,
+    STABILITY_TOL, ShootingOptions, Stability, characteristic_exponents, continuation, extrema,
+    floquet_multipliers, fourier, harmonic, mean, monodromy, peak_to_peak, poincare_monodromy,
+    sample_orbit, shoot, spectral_radius, stability,
+};
 
 // --- step metrics ---
 pub use step_metrics::report as report_metrics;

@@ -154,7 +154,8 @@ where
             return Err(SolveError::MaxSteps { t, steps: attempts });
         }
         attempts += 1;
-        let last = t + h >= t1 || (t1 - t - h) <= 1e-12 * span;
+        // Land on t1 exactly; a remainder below 1e-12 of the span is folded into this step.
+        let last = t1 - t - h <= 1e-12 * span;
         let h_try = if last { t1 - t } else { h };
         if h_try.abs() <= 10.0 * f64::EPSILON * t.abs().max(span) {
             return Err(SolveError::StepSizeTooSmall { t, h: h_try });

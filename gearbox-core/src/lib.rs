@@ -222,7 +222,7 @@ pub mod __private {
         stringify,
     };
     pub use gearbox_macros::gear_train_impl;
-    pub use num_dual::{Dual64, DualNum};
+    pub use num_dual::{Dual, Dual64, DualNum};
     pub use std::{string::String, vec::Vec};
 }
 

@@ -106,8 +106,26 @@ pub struct Element {
     pub law: Option<Law>,
     /// Backlash: the spring and damper act only outside a gap.
     pub play: Option<Play>,
+    /// A compliant mesh whose stiffness varies with its mesh phase, or with a transmission
+    /// error: adds the phase as a state.
+    pub excitation: Option<MeshExcitation>,
     /// The declaring token, for errors.
     pub span: Span,
+}
+
+/// The excitation of a compliant mesh: its stiffness `k·v(φ)` and its transmission error
+/// `e(φ)` (added to the deflection) as laws of the mesh phase `φ`, a state with
+/// `φ̇ = z·(Ω_gear − Ω_housing)` (the phase of the teeth of the first gear, `phase: angle`,
+/// the default) or `φ̇ = z·Ω̄` (`phase: speed(EXPR)`, an imposed mean speed).
+#[derive(Clone)]
+pub struct MeshExcitation {
+    pub teeth: usize,
+    pub gear: usize,
+    pub housing: Option<usize>,
+    pub variation: Option<UserLaw>,
+    pub error: Option<UserLaw>,
+    /// The imposed mean speed (a value of parameters and inputs); `None`: the gear's angle.
+    pub imposed: Option<usize>,
 }
 
 /// The play of a contact: total gap `b` (free range `±b/2`) and how damping acts at

@@ -5,6 +5,8 @@
 //! * [`two_stage`]: a two-stage reduction with an idler and a flexible output shaft;
 //! * [`planetary`]: one planetary stage (sun driven, ring fixed, three planets), variants
 //!   `rigid` and `compliant`;
+//! * [`spur_pair`]: a spur pair whose mesh stiffness varies with the mesh phase, with a
+//!   transmission error (variants `rigid`, `compliant`);
 //! * [`driveline`]: a rear-wheel-drive car in one gear with an `open` or `locked`
 //!   differential;
 //! * [`launch`]: the driveline with a friction clutch between engine and gearbox, for a
@@ -23,6 +25,7 @@ mod launch_train;
 mod lossy_pair_train;
 mod oscillator_train;
 mod planetary_train;
+mod spur_pair_train;
 mod tiltrotor_train;
 mod two_stage_train;
 
@@ -34,6 +37,7 @@ pub use launch_train::launch;
 pub use lossy_pair_train::lossy_pair;
 pub use oscillator_train::oscillator;
 pub use planetary_train::planetary;
+pub use spur_pair_train::spur_pair;
 pub use tiltrotor_train::tiltrotor;
 pub use two_stage_train::two_stage;
 
@@ -48,6 +52,7 @@ gearbox_core::catalog! {
         oscillator,
         two_stage,
         planetary,
+        spur_pair,
         driveline,
         launch,
         clutch_pair,

@@ -38,6 +38,8 @@ pub enum State {
     Speed { block: usize, coord: usize },
     /// Deflection of active element `e`.
     Deflection(usize),
+    /// Mesh phase of active element `e` (a compliant mesh with an excitation).
+    Phase(usize),
 }
 
 /// How a spring's deflection is known.
@@ -296,6 +298,12 @@ fn derive_variant(
             .chain(springs.order.iter().map(|&e| State::Deflection(e)))
             .collect(),
     };
+    // The mesh phases last: an angle is no combination of speeds and deflections.
+    for (e, el) in v.elements.iter().enumerate() {
+        if el.excitation.is_some() {
+            v.states.push(State::Phase(e));
+        }
+    }
     let mut roles: Vec<Option<SpringRole>> = vec![None; v.elements.len()];
     for &e in &springs.order {
         roles[e] = Some(SpringRole::State(v.deflection_state(e).unwrap_or(0)));

@@ -188,6 +188,69 @@ pub fn law_sym(law: &crate::model::UserLaw, d: &Sym) -> Sym {
     Sym::Raw(text, code)
 }
 
+/// The excitation of element `i` at its phase state, as `let`s: `__kv{i}`, `__dkv{i}` (the
+/// stiffness factor v(φ) and v'(φ)), `__te{i}`, `__dte{i}` (the transmission error e(φ) and
+/// e'(φ)), `__phr{i}` (φ̇).
+pub struct ExcitationLets {
+    pub code: TokenStream,
+    pub variation: Sym,
+    pub variation_rate: Sym,
+    pub error: Sym,
+    pub error_rate: Sym,
+    pub phase_rate: Sym,
+}
+
+pub fn excitation_lets(
+    train: &Train,
+    v: &Variant,
+    i: usize,
+    x: &crate::model::MeshExcitation,
+) -> ExcitationLets {
+    let s = v
+        .states
+        .iter()
+        .position(|st| *st == State::Phase(i))
+        .unwrap_or(0);
+    let phi = state_sym(s);
+    let phi_code = phi.code();
+    let phi_text = phi.text();
+    let mut code = TokenStream::new();
+    let pair = |law: &Option<crate::model::UserLaw>, re: &str, de: &str, default: f64| {
+        let (a, b) = (format_ident!("{re}{i}"), format_ident!("{de}{i}"));
+        match law {
+            Some(l) => {
+                let pc = phase_law_pair(train, l, &phi_code);
+                let var = l.var.as_ref().map(|v| v.to_string()).unwrap_or_default();
+                let text = expr::text_substituted(&l.body, &var, &phi_text);
+                (
+                    quote!(let (#a, #b): (D, D) = #pc;),
+                    Sym::Raw(format!("({text})"), quote!(#a)),
+                    Sym::Raw(format!("d/d{phi_text}({text})"), quote!(#b)),
+                )
+            }
+            None => (
+                TokenStream::new(),
+                Sym::Num(default),
+                Sym::zero(),
+            ),
+        }
+    };
+    let (c1, variation, variation_rate) = pair(&x.variation, "__kv", "__dkv", 1.0);
+    let (c2, error, error_rate) = pair(&x.error, "__te", "__dte", 0.0);
+    code.extend(c1);
+    code.extend(c2);
+    let rate = phase_rate(train, v, i);
+    code.extend(bind(&format!("__phr{i}"), &rate));
+    ExcitationLets {
+        code,
+        variation,
+        variation_rate,
+        error,
+        error_rate,
+        phase_rate: Sym::inlined(format!("__phr{i}"), rate),
+    }
+}
+
 /// Rate and force of every active element, as `let`s, with their symbols.
 pub struct Forces {
     pub code: TokenStream,
@@ -216,14 +279,39 @@ pub fn forces(train: &Train, v: &Variant) -> Forces {
             }
             _ => deflection_sym(v, i),
         };
+        // A mesh excitation: the elastic deflection δ + e(φ), its rate δ̇ + e'(φ)·φ̇, the
+        // stiffness scaled by v(φ).
+        let (d, damp_rate, scale) = match (&e.excitation, d) {
+            (Some(x), Some(d)) => {
+                let ex = excitation_lets(train, v, i, x);
+                code.extend(ex.code);
+                let dd = Sym::add(vec![(false, d), (false, ex.error.clone())]);
+                code.extend(bind(&format!("__de{i}"), &dd));
+                let re = Sym::add(vec![
+                    (false, rname.clone()),
+                    (false, Sym::mul2(ex.error_rate.clone(), ex.phase_rate.clone())),
+                ]);
+                code.extend(bind(&format!("__re{i}"), &re));
+                (
+                    Some(Sym::inlined(format!("__de{i}"), dd)),
+                    Sym::inlined(format!("__re{i}"), re),
+                    Some(ex.variation),
+                )
+            }
+            (_, d) => (d, rname.clone(), None),
+        };
         let spring = match (e.stiffness, &e.spring_law, &d) {
             (Some(k), _, Some(d)) => Some(Sym::mul2(train.value_sym(k), d.clone())),
             (None, Some(law), Some(d)) => Some(law_sym(law, d)),
             _ => None,
         };
+        let spring = match (spring, scale) {
+            (Some(sp), Some(sc)) => Some(Sym::mul2(sc, sp)),
+            (sp, _) => sp,
+        };
         let damper = e
             .damping
-            .map(|c| Sym::mul2(train.value_sym(c), rname.clone()));
+            .map(|c| Sym::mul2(train.value_sym(c), damp_rate));
         if let (Some(play), Some(d), Some(c)) = (e.play, &d, v.backlash_switch(i)) {
             // Backlash: the spring and damper act outside the gap, as the phase says.
             let krate = &train.krate;
@@ -476,9 +564,61 @@ pub fn derivatives_with(
         .map(|(s, st)| match *st {
             State::Speed { .. } => acc[s].clone().unwrap_or_else(Sym::zero),
             State::Deflection(i) => f.rate[i].clone(),
+            State::Phase(i) => phase_rate(train, v, i),
         })
         .collect();
     (code, derivs, defs)
+}
+
+/// The rate of the mesh phase of element `e`: `z·(Ω_gear − Ω_housing)`, or `z·Ω̄` at an
+/// imposed mean speed.
+pub fn phase_rate(train: &Train, v: &Variant, e: usize) -> Sym {
+    let Some(x) = &v.elements[e].excitation else {
+        return Sym::zero();
+    };
+    let z = train.value_sym(x.teeth);
+    let speed = match x.imposed {
+        Some(w) => train.value_sym(w),
+        None => {
+            let mut w = vec![(x.gear, Sym::one())];
+            if let Some(h) = x.housing {
+                w.push((h, Sym::Num(-1.0)));
+            }
+            Sym::sum(
+                v.in_states(train, &w)
+                    .into_iter()
+                    .map(|(s, k)| Sym::mul2(k, state_sym(s)))
+                    .collect(),
+            )
+        }
+    };
+    Sym::mul2(z, speed)
+}
+
+/// A law of the mesh phase and its derivative at `phi`, exactly, by a nested dual number:
+/// the law runs as a generic function of `Dual<D>` with the parameters lifted (code of a
+/// `(D, D)` pair).
+pub fn phase_law_pair(train: &Train, law: &crate::model::UserLaw, phi: &TokenStream) -> TokenStream {
+    let krate = &train.krate;
+    let body = expr::generic(&law.body);
+    let var = law.var.clone().unwrap_or_else(|| format_ident!("phi"));
+    let np = train.params.len();
+    let binds = train.params.iter().enumerate().map(|(i, p)| {
+        let n = &p.name;
+        quote!(let #n: D = __p[#i];)
+    });
+    quote!({
+        #[allow(unused_variables, unused_parens, non_snake_case, clippy::all)]
+        #[inline(always)]
+        fn __law<D: #krate::__private::DualNum<Primitive = f64> + ::core::marker::Copy>(__p: &[D; #np], #var: D) -> D {
+            #(#binds)*
+            #body
+        }
+        let __pl: [#krate::__private::Dual<D>; #np] =
+            ::core::array::from_fn(|__j| #krate::__private::Dual::from_re(p[__j]));
+        let __r = __law(&__pl, #krate::__private::Dual::new(#phi, <D as ::core::convert::From<f64>>::from(1.0)));
+        (__r.re, __r.eps)
+    })
 }
 
 /// Body `b`'s speed in the states.
@@ -499,7 +639,7 @@ pub fn speed_states(v: &Variant) -> Vec<(usize, usize, usize)> {
         .enumerate()
         .filter_map(|(s, st)| match *st {
             State::Speed { block, coord } => Some((s, block, coord)),
-            State::Deflection(_) => None,
+            State::Deflection(_) | State::Phase(_) => None,
         })
         .collect();
     out.sort();

@@ -35,11 +35,42 @@ pub fn energy_power(train: &Train, v: &Variant) -> (Sym, Sym, Sym) {
     }
     let mut potential = Vec::new();
     let mut dissipated = Vec::new();
+    let mut excitation_power = Vec::new();
     for (i, e) in v.elements.iter().enumerate() {
         let Some(d) = deflection_sym(v, i) else {
             continue_dissipation(train, e, i, &mut dissipated);
             continue;
         };
+        if let Some(x) = &e.excitation {
+            // U = v(φ)·E(δ + e(φ)), the excitation's lets recomputed where the forces are not
+            // in scope (the energy function).
+            let ex = super::code::excitation_lets(train, v, i, x);
+            let exc = ex.code;
+            let de = Sym::add(vec![(false, d.clone()), (false, ex.error.clone())]).code();
+            let en = stored_energy(train, e, &Sym::Raw(String::new(), quote!(__dd))).code();
+            let kv = ex.variation.code();
+            potential.push(Sym::mul2(
+                Sym::Num(2.0),
+                Sym::Raw(
+                    String::new(),
+                    quote!({ #exc let __dd: D = #de; #kv * #en }),
+                ),
+            ));
+            // The excitation's power (an external source): (v'(φ)·E(δ_e) + f·e'(φ))·φ̇,
+            // from the forces' lets.
+            let en_de = stored_energy(train, e, &Sym::name(format!("__de{i}"), "")).code();
+            let (dkv, dte) = (ex.variation_rate.code(), ex.error_rate.code());
+            let (fi, phr) = (
+                quote::format_ident!("__f{}", i),
+                quote::format_ident!("__phr{}", i),
+            );
+            excitation_power.push(Sym::Raw(
+                String::new(),
+                quote!(((#dkv * #en_de + #fi * #dte) * #phr)),
+            ));
+            continue_dissipation(train, e, i, &mut dissipated);
+            continue;
+        }
         match (e.stiffness, e.play) {
             (Some(k), None) => potential.push(Sym::mul(vec![train.value_sym(k), d.clone(), d])),
             _ if e.is_spring() => {
@@ -60,6 +91,7 @@ pub fn energy_power(train: &Train, v: &Variant) -> (Sym, Sym, Sym) {
             .torques
             .iter()
             .map(|t| Sym::mul2(input_sym(train, t.input), body_speed(train, v, t.body)))
+            .chain(excitation_power)
             .collect(),
     );
     (energy, input, Sym::sum(dissipated))
@@ -73,7 +105,11 @@ fn continue_dissipation(
     i: usize,
     dissipated: &mut Vec<Sym>,
 ) {
-    let rate = Sym::name(format!("__rate{i}"), "");
+    let rate = if e.excitation.is_some() {
+        Sym::name(format!("__re{i}"), "")
+    } else {
+        Sym::name(format!("__rate{i}"), "")
+    };
     if e.play.is_some() {
         let f = Sym::sub(
             Sym::name(format!("__f{i}"), ""),

@@ -11,6 +11,7 @@ pub fn state_name(train: &Train, v: &Variant, s: State) -> String {
             format!("speed({})", train.body_name(v.blocks[block].coords[coord]))
         }
         State::Deflection(e) => format!("deflection({})", v.elements[e].name),
+        State::Phase(e) => format!("phase({})", v.elements[e].name),
     }
 }
 
@@ -61,6 +62,32 @@ pub fn state_meaning(train: &Train, v: &Variant, s: State) -> String {
                 el.kind.deflection_unit()
             )
         }
+        State::Phase(e) => {
+            let el = &v.elements[e];
+            let Some(x) = &el.excitation else {
+                return format!("phase({}) [rad]", el.name);
+            };
+            let z = train.value_sym(x.teeth).text();
+            match x.imposed {
+                None => {
+                    let h = x
+                        .housing
+                        .map(|h| format!(" - angle({})", train.body_name(h)))
+                        .unwrap_or_default();
+                    format!(
+                        "phase({}) = {z}·(angle({}){h}), the mesh phase of the teeth of {} [rad]",
+                        el.name,
+                        train.body_name(x.gear),
+                        train.body_name(x.gear)
+                    )
+                }
+                Some(w) => format!(
+                    "phase({}) = {z}·{}·t, the mesh phase at the imposed mean speed [rad]",
+                    el.name,
+                    train.value_sym(w).text()
+                ),
+            }
+        }
     }
 }
 
@@ -68,6 +95,7 @@ pub fn state_unit(v: &Variant, s: State) -> &'static str {
     match s {
         State::Speed { .. } => "rad/s",
         State::Deflection(e) => v.elements[e].kind.deflection_unit(),
+        State::Phase(_) => "rad",
     }
 }
 

@@ -161,6 +161,7 @@ fn link(
         damping,
         law: None,
         play: spring.play,
+        excitation: None,
         span: l.kw,
     });
 }
@@ -236,6 +237,7 @@ fn friction(
         spring_law: None,
         energy_law: None,
         play: None,
+        excitation: None,
         damping: None,
         law: Some(Law {
             var,

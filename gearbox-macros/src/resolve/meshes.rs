@@ -7,8 +7,8 @@ use super::{Names, body_or_ground, field_value, fields, value};
 use crate::ast;
 use crate::ctxt::Ctxt;
 use crate::model::{
-    Contribution, Direction, ElemKind, Element, LossySpec, ParamKind, Toothed, Train, Treated,
-    TreatedKind, Treatment,
+    Contribution, Direction, ElemKind, Element, LossySpec, MeshExcitation, ParamKind, Toothed,
+    Train, Treated, TreatedKind, Treatment, UserLaw,
 };
 use crate::sym::Sym;
 
@@ -19,7 +19,54 @@ type ContactTreatment = (
     Option<SpringSpec>,
     Option<usize>,
     Option<(usize, usize)>,
+    Option<Excited>,
 );
+
+/// The properties of a mesh excitation: laws of the mesh phase and how the phase runs.
+struct Excited {
+    variation: Option<UserLaw>,
+    error: Option<UserLaw>,
+    imposed: Option<usize>,
+    /// The first excitation property, for errors.
+    span: proc_macro2::Span,
+}
+
+/// The properties a compliant mesh adds to a spring's: the excitation by its mesh phase.
+const EXCITATION_KEYS: &[&str] = &["variation", "error", "phase"];
+
+/// A law of the mesh phase `|phi| …` (a closure of one argument over the parameters).
+fn phase_law(names: &Names, cx: &Ctxt, e: &syn::Expr, role: &str, mesh: &str) -> Option<UserLaw> {
+    let syn::Expr::Closure(c) = e else {
+        cx.error_spanned_by(
+            e,
+            format!("the {role} is a law of the mesh phase: `{role}: |phi| …` (e.g. `variation: |phi| 1.0 + eps * phi.cos()`)"),
+        );
+        return None;
+    };
+    let var = match c.inputs.iter().collect::<Vec<_>>().as_slice() {
+        [syn::Pat::Ident(p)] if p.by_ref.is_none() && p.subpat.is_none() => p.ident.clone(),
+        _ => {
+            cx.error_spanned_by(
+                &c.inputs,
+                format!("the {role} law takes one argument, the mesh phase: `|phi| …`"),
+            );
+            return None;
+        }
+    };
+    let mut known: std::collections::HashSet<String> = names.params.keys().cloned().collect();
+    known.insert(var.to_string());
+    crate::expr::check_idents(
+        cx,
+        &c.body,
+        &known,
+        &format!("{role} law of mesh `{mesh}`"),
+        &format!("the law may use the phase `{var}` and the {}", names.param_hint()),
+    );
+    Some(UserLaw {
+        var: Some(var),
+        body: (*c.body).clone(),
+    })
+}
 
 /// The common treatments of a gear contact: `rigid`, `compliant { stiffness, damping,
 /// backlash, … }`, `slip { damping }`.
@@ -33,11 +80,12 @@ fn contact_treatments(
     let mut out: Vec<ContactTreatment> = Vec::new();
     for t in list {
         let k = t.kind.to_string();
-        if out.iter().any(|(n, _, _, _)| *n == k) {
+        if out.iter().any(|(n, _, _, _, _)| *n == k) {
             cx.error_spanned_by(&t.kind, format!("treatment `{k}` is given twice"));
             continue;
         }
         let mut eff = None;
+        let mut excited = None;
         let (stiff, damp) = match k.as_str() {
             "rigid" => {
                 if let Some(f) = &t.fields {
@@ -82,8 +130,10 @@ fn contact_treatments(
                 (None, None)
             }
             "compliant" | "slip" => {
+                let compliant_keys: Vec<&str> =
+                    SPRING_KEYS.iter().chain(EXCITATION_KEYS).copied().collect();
                 let allowed: &[&str] = if k == "compliant" {
-                    SPRING_KEYS
+                    &compliant_keys
                 } else {
                     &["damping"]
                 };
@@ -127,6 +177,49 @@ fn contact_treatments(
                     }
                     None => None,
                 };
+                if k == "compliant"
+                    && let Some(first) = fl
+                        .fields
+                        .iter()
+                        .find(|f| EXCITATION_KEYS.contains(&f.key.to_string().as_str()))
+                {
+                    let variation = f
+                        .get("variation")
+                        .and_then(|e| phase_law(names, cx, &e.value, "variation", name));
+                    let error = f
+                        .get("error")
+                        .and_then(|e| phase_law(names, cx, &e.value, "error", name));
+                    let imposed = match f.get("phase").map(|e| &e.value) {
+                        None => None,
+                        Some(syn::Expr::Path(p)) if p.path.is_ident("angle") => None,
+                        Some(syn::Expr::Call(c))
+                            if matches!(&*c.func, syn::Expr::Path(p) if p.path.is_ident("speed"))
+                                && c.args.len() == 1 =>
+                        {
+                            Some(value(
+                                train,
+                                names,
+                                cx,
+                                &c.args[0],
+                                ParamKind::Free,
+                                format!("imposed mean speed of mesh `{name}`"),
+                            ))
+                        }
+                        Some(other) => {
+                            cx.error_spanned_by(
+                                other,
+                                "the mesh phase is `angle` (z × the first gear's angle, a state) or `speed(OMEGA)` (z·OMEGA·t at an imposed mean speed OMEGA, rad/s)",
+                            );
+                            None
+                        }
+                    };
+                    excited = Some(Excited {
+                        variation,
+                        error,
+                        imposed,
+                        span: first.key.span(),
+                    });
+                }
                 (stiff, damp)
             }
             _ => {
@@ -134,7 +227,7 @@ fn contact_treatments(
                 continue;
             }
         };
-        out.push((k, stiff, damp, eff));
+        out.push((k, stiff, damp, eff, excited));
     }
     out
 }
@@ -198,7 +291,7 @@ pub(super) fn mesh(
     let mut treatments = contact_treatments(train, names, cx, &m.treatments, &name);
     let explicit = !m.treatments.is_empty();
     if !explicit {
-        treatments.push(("rigid".into(), None, None, None));
+        treatments.push(("rigid".into(), None, None, None, None));
     }
     let (Some(Some(a)), Some(Some(b))) = (a, b) else {
         return;
@@ -259,8 +352,32 @@ pub(super) fn mesh(
     });
     let treatments = treatments
         .into_iter()
-        .map(|(tname, spring, damping, eff)| {
+        .map(|(tname, spring, damping, eff, excited)| {
             let spring = spring.unwrap_or_default();
+            let excitation = excited.and_then(|x| {
+                let Some((za, _)) = teeth else {
+                    cx.error_at(
+                        x.span,
+                        format!("the excitation of mesh `{name}` is a law of its mesh phase z·θ: declare the tooth counts, `teeth: Z_{} -> Z_{}`", m.a, m.b),
+                    );
+                    return None;
+                };
+                if spring.play.is_some() {
+                    cx.error_at(
+                        x.span,
+                        format!("mesh `{name}`: a mesh excitation together with backlash is not supported (give one of them)"),
+                    );
+                    return None;
+                }
+                Some(MeshExcitation {
+                    teeth: za,
+                    gear: a,
+                    housing: carrier,
+                    variation: x.variation,
+                    error: x.error,
+                    imposed: x.imposed,
+                })
+            });
             let contribution = if let Some((forward, backward)) = eff {
                 Contribution {
                     rows: vec![w.clone()],
@@ -293,6 +410,7 @@ pub(super) fn mesh(
                         damping,
                         law: None,
                         play: spring.play,
+                        excitation,
                         span: m.kw,
                     }],
                     ..Default::default()

@@ -288,6 +288,7 @@ pub(in crate::resolve) fn planetary(
                             damping: cc,
                             law: None,
                             play: None,
+                            excitation: None,
                             span: s.kw,
                         });
                     }

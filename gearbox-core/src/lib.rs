@@ -177,11 +177,10 @@ pub use linear::step_response::{StepResponse, matlab_step_grid, report_step, ste
 pub use linear::transfer_function::TransferFunction;
 
 // --- periodic steady states ---
+pub use periodic::mesh_response::{DteOptions, DtePoint, dte_sweep};
 pub use periodic::{
     ContinuationPoint, Fourier, Harmonic, OrbitSamples, Period, PeriodicError, PeriodicOrbit,
-    STABILITY_TOL, ShootingOptions, Stability, characteristic_exponents, continuation, extrema,
-    floquet_multipliers, fourier, harmonic, mean, monodromy, peak_to_peak, poincare_monodromy,
-    sample_orbit, shoot, spectral_radius, stability,
+    ShootingOptions, Stability, floquet_multipliers, monodromy, sample_orbit, shoot,
 };
 
 // --- step metrics ---

@@ -6,7 +6,7 @@
 //! * [`planetary`]: one planetary stage (sun driven, ring fixed, three planets), variants
 //!   `rigid` and `compliant`;
 //! * [`spur_pair`]: a spur pair whose mesh stiffness varies with the mesh phase, with a
-//!   transmission error (variants `rigid`, `compliant`);
+//!   transmission error (variant `compliant`);
 //! * [`driveline`]: a rear-wheel-drive car in one gear with an `open` or `locked`
 //!   differential;
 //! * [`launch`]: the driveline with a friction clutch between engine and gearbox, for a

@@ -21,10 +21,6 @@ gearbox_core::gear_train! {
         param r_s = 0.025;
         /// Ring pitch radius [m]
         param r_r = 0.1;
-        /// Sun tooth count (module 2 mm: r_s = m·z_s/2) [1]
-        param z_s = 25.0;
-        /// Ring tooth count (module 2 mm: r_r = m·z_r/2) [1]
-        param z_r = 100.0;
         /// Pressure angle of the meshes (20°) [rad]
         param alpha = 0.3490658503988659;
         /// Sun–planet mesh stiffness along the line of action [N/m]
@@ -47,6 +43,11 @@ gearbox_core::gear_train! {
         param b_l = 0.03;
         /// Quadratic load drag [N·m·s²/rad²]
         param c_l = 1.2e-4;
+
+        /// Sun tooth count (module 2 mm: r_s = m·z_s/2) [1]
+        param z_s = 25.0;
+        /// Ring tooth count (module 2 mm: r_r = m·z_r/2) [1]
+        param z_r = 100.0;
 
         /// Input torque on the sun [N·m]
         input t_in;

@@ -41,7 +41,6 @@ gearbox_core::gear_train! {
         body gear { inertia: j_g }
         mesh mesh: pinion(r_p) -> gear(r_g) {
             teeth: z_p -> z_g,
-            rigid,
             compliant {
                 stiffness: k_m, damping: c_m,
                 variation: |phi| 1.0 + eps * phi.cos(),
@@ -54,6 +53,8 @@ gearbox_core::gear_train! {
 
         /// Dynamic transmission error r_p·θ_p − r_g·θ_g along the line of action [m]
         output dte = deflection(mesh);
+        /// Contact force along the line of action (negative: the teeth would separate) [N]
+        output mesh_force = torque(mesh);
         /// Pinion speed [rad/s]
         output pinion_speed = speed(pinion);
         /// Gear speed [rad/s]

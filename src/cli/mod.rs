@@ -49,6 +49,7 @@ mod bode;
 mod campbell;
 mod common;
 mod conformance;
+mod dte;
 mod equations;
 mod linearize;
 mod models;
@@ -88,6 +89,8 @@ pub enum Command {
     Sweep(sweep::Args),
     /// Campbell diagram: natural frequencies against a body's speed, shaft and mesh orders, critical speeds.
     Campbell(campbell::Args),
+    /// Dynamic transmission error of an excited mesh against its mean speed (periodic orbits, Floquet stability).
+    Dte(dte::Args),
     /// Reproduce the report's tables (report-compatible) beside the corrected analysis.
     Report(report::Args),
     /// Measure the solvers and the report computation on this machine.
@@ -248,6 +251,7 @@ pub fn run<C: Catalog>(cli: Cli, catalog: &C) -> Result<(), CliError> {
         Command::Bode(a) => bode::run(a, catalog),
         Command::Sweep(a) => sweep::run(a, catalog),
         Command::Campbell(a) => campbell::run(a, catalog),
+        Command::Dte(a) => dte::run(a, catalog),
         Command::Report(a) => report::run(a),
         Command::Bench(a) => bench::run(a),
         Command::Conformance(a) => conformance::run(a),

@@ -78,7 +78,8 @@ pub struct Equilibrium<const N: usize> {
 /// guess with every speed state (unit `rad/s`) moved to +1 and then to −1, so the drag laws
 /// have a slope; the first error is returned if every start fails.
 ///
-/// Errors: [`AnalysisError::Param`] if `params` fail validation,
+/// Errors: [`AnalysisError::InvalidArgument`] for a model with a mesh-phase state (no
+/// equilibrium exists), [`AnalysisError::Param`] if `params` fail validation,
 /// [`AnalysisError::NonFinite`] for a NaN/∞ input or initial guess,
 /// [`AnalysisError::Dimension`] if `u` does not have one value per declared input, and the
 /// Newton failures of [`newton`](fn@newton).
@@ -90,6 +91,17 @@ pub fn equilibrium<M: Model<N>, const N: usize>(
 ) -> Result<Equilibrium<N>, AnalysisError> {
     const CTX: &str = "equilibrium";
     params.validate()?;
+    if let Some(s) = M::STATES.iter().find(|s| s.starts_with("phase(")) {
+        return Err(AnalysisError::InvalidArgument {
+            name: "model",
+            context: CTX,
+            reason: format!(
+                "{}::{} has the mesh-phase state {s}, which turns with the mesh and never stands still: its steady state is periodic (see `gearbox periodic`)",
+                M::TRAIN,
+                M::VARIANT
+            ),
+        });
+    }
     if u.len() != M::INPUTS.len() {
         return Err(AnalysisError::Dimension {
             context: CTX,

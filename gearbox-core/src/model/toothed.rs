@@ -41,6 +41,13 @@ pub struct ToothedMesh {
     pub other_teeth: f64,
     /// The body carrying the axes (a housing, the carrier); `None` for the frame.
     pub housing: Option<&'static str>,
+    /// In this variant, the state of the mesh phase φ when the mesh is excited (its
+    /// stiffness or transmission error a law of φ); `None` otherwise.
+    pub phase_state: Option<usize>,
+    /// The parameter that is the imposed mean speed of an excited mesh declared with
+    /// `phase: speed(PARAM)` (φ̇ = z·PARAM); `None` when the phase follows the gear's angle
+    /// (or the speed is an expression).
+    pub imposed_speed: Option<&'static str>,
 }
 
 impl ToothedMesh {

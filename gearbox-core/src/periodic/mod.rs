@@ -73,6 +73,7 @@ pub mod continuation;
 mod error;
 pub mod floquet;
 pub mod harmonics;
+pub mod mesh_response;
 mod shooting;
 mod variational;
 

@@ -121,7 +121,7 @@ fn quantities(train: &Train, v: &Variant) -> TokenStream {
 }
 
 /// The toothed contacts at the parameters (f64 code).
-fn toothed(train: &Train) -> TokenStream {
+fn toothed(train: &Train, v: &Variant) -> TokenStream {
     let krate = &train.krate;
     let body = |b: Option<usize>| match b {
         Some(b) => {
@@ -137,6 +137,25 @@ fn toothed(train: &Train) -> TokenStream {
             _ => quote!(#krate::__private::ToothedKind::Mesh),
         };
         let (gear, other, housing) = (body(t.gear), body(t.other), body(t.housing));
+        let excited = v
+            .elements
+            .iter()
+            .position(|e| e.name == t.name && e.excitation.is_some());
+        let phase_state = match excited
+            .and_then(|e| v.states.iter().position(|s| *s == crate::derive::State::Phase(e)))
+        {
+            Some(s) => quote!(::core::option::Option::Some(#s)),
+            None => quote!(::core::option::Option::None),
+        };
+        let imposed = excited
+            .and_then(|e| v.elements[e].excitation.as_ref())
+            .and_then(|x| x.imposed)
+            .and_then(|w| train.values[w].param)
+            .map(|pi| train.params[pi].name.to_string());
+        let imposed_speed = match imposed {
+            Some(n) => quote!(::core::option::Option::Some(#n)),
+            None => quote!(::core::option::Option::None),
+        };
         let (za, zb) = (
             train.value_sym(t.teeth).code(),
             train.value_sym(t.other_teeth).code(),
@@ -149,6 +168,8 @@ fn toothed(train: &Train) -> TokenStream {
             other: #other,
             other_teeth: #zb,
             housing: #housing,
+            phase_state: #phase_state,
+            imposed_speed: #imposed_speed,
         })
     });
     quote!(#krate::__private::Vec::from([#(#rows),*]))
@@ -324,7 +345,7 @@ pub fn variant(train: &Train, v: &Variant) -> TokenStream {
     let meshes = if train.toothed.is_empty() {
         TokenStream::new()
     } else {
-        let list = toothed(train);
+        let list = toothed(train, v);
         quote! {
             fn meshes(&self, p: &[f64]) -> #krate::__private::Vec<#krate::__private::ToothedMesh> {
                 type D = f64;

@@ -1,0 +1,132 @@
+//! The periodic response of an excited mesh against its mean speed: the dynamic
+//! transmission error (DTE) curve.
+//!
+//! A mesh declared with `phase: speed(PARAM)` runs its phase at `φ̇ = z·Ω̄`, `Ω̄` the
+//! parameter. For each mean speed the periodic orbit is found by shooting with the phase as
+//! the cyclic coordinate (one mesh period `T = 2π/(z·Ω̄)` advances it by 2π), continued from
+//! the previous speed; along the orbit the DTE (the mesh deflection `r_A·θ_A − r_B·θ_B`) gives
+//! its mean, its first mesh harmonic and its peak-to-peak, the Floquet multipliers the
+//! stability (a parametric instability band of the mesh), and the contact force, where the
+//! model names it as an output `torque(MESH)`, whether the teeth separate (a negative force:
+//! the linear mesh law is then no longer the physics).
+
+use nalgebra::SVector;
+
+use super::continuation::continuation;
+use super::harmonics::{fourier, peak_to_peak};
+use super::shooting::sample_orbit;
+use super::{Period, ShootingOptions, Stability};
+use crate::model::{Model, SwitchMode};
+use crate::ode::system::Plant;
+
+/// Options of [`dte_sweep`].
+#[derive(Clone, Debug)]
+pub struct DteOptions {
+    /// Samples per mesh period for the harmonics and extrema. Default 256.
+    pub samples: usize,
+    /// The shooting solver's options. Default [`ShootingOptions::default`].
+    pub shooting: ShootingOptions,
+}
+
+impl Default for DteOptions {
+    fn default() -> Self {
+        DteOptions {
+            samples: 256,
+            shooting: ShootingOptions::default(),
+        }
+    }
+}
+
+/// The periodic response at one mean speed.
+#[derive(Clone, Debug, PartialEq)]
+pub struct DtePoint {
+    /// The mean speed (the parameter's value, rad/s).
+    pub speed: f64,
+    /// The mesh frequency z·Ω̄/2π (Hz).
+    pub mesh_hz: f64,
+    /// Mean of the DTE over a period (m).
+    pub mean: f64,
+    /// Amplitude of its first mesh harmonic (m).
+    pub amplitude: f64,
+    /// Amplitudes of harmonics 1, 2, 3 (m).
+    pub harmonics: [f64; 3],
+    /// Peak-to-peak (m).
+    pub peak_to_peak: f64,
+    /// Largest Floquet multiplier modulus.
+    pub max_multiplier: f64,
+    /// Floquet verdict.
+    pub stability: Stability,
+    /// Smallest contact force over the period, where the model has a `torque(MESH)` output.
+    pub min_force: Option<f64>,
+    /// Newton iterations of the shooting.
+    pub iterations: usize,
+}
+
+/// One speed of a sweep: its response, or why the orbit was not found.
+pub type DteResult = Result<DtePoint, String>;
+
+/// The DTE of mesh `mesh` of `model` at each mean speed in `speeds` (rad/s, the imposed
+/// speed parameter `speed_param`), inputs `u` constant; `deflection` is the row of the
+/// mesh deflection over the states, `force_output` the index of an output that is the
+/// mesh's contact force.
+#[allow(clippy::too_many_arguments)]
+pub fn dte_sweep<M: Model<N>, const N: usize>(
+    model: &M,
+    p: &[f64],
+    u: &[f64],
+    teeth: f64,
+    phase_state: usize,
+    speed_param: usize,
+    deflection: &[(usize, f64)],
+    force_output: Option<usize>,
+    speeds: &[f64],
+    opts: &DteOptions,
+) -> Vec<(f64, DteResult)> {
+    let build = |w: f64| {
+        let mut pv = p.to_vec();
+        pv[speed_param] = w;
+        let period = std::f64::consts::TAU / (teeth * w);
+        (
+            Plant::new(*model, pv, u.to_vec()),
+            Period::Cyclic {
+                state: phase_state,
+                advance: std::f64::consts::TAU,
+                guess: period,
+            },
+        )
+    };
+    let points = continuation(speeds, 0.0, SVector::zeros(), &opts.shooting, build);
+    let mode = SwitchMode::default();
+    points
+        .into_iter()
+        .map(|pt| {
+            let w = pt.value;
+            let r = pt.result.map_err(|e| e.to_string()).and_then(|orbit| {
+                let (plant, _) = build(w);
+                let s = sample_orbit(&plant, &orbit, opts.samples, &opts.shooting)
+                    .map_err(|e| e.to_string())?;
+                let y = s.signal(|x| deflection.iter().map(|&(i, c)| c * x[i]).sum());
+                let f = fourier(&y, 3).map_err(|e| e.to_string())?;
+                let amp = |k: usize| f.harmonics.get(k).map_or(0.0, |h| h.amplitude);
+                let min_force = force_output.map(|o| {
+                    s.x.iter()
+                        .map(|x| model.output_in(o, &plant.p, &x.data.0[0], u, &mode))
+                        .fold(f64::INFINITY, f64::min)
+                });
+                Ok(DtePoint {
+                    speed: w,
+                    mesh_hz: teeth * w / std::f64::consts::TAU,
+                    mean: f.mean,
+                    amplitude: amp(0),
+                    harmonics: [amp(0), amp(1), amp(2)],
+                    peak_to_peak: peak_to_peak(&y).map_err(|e| e.to_string())?,
+                    max_multiplier: orbit.spectral_radius(),
+                    stability: orbit.stability,
+                    min_force,
+                    iterations: orbit.iterations,
+                })
+            });
+            (w, r)
+        })
+        .collect()
+}

@@ -18,6 +18,7 @@
 //! | [`hybrid`](mod@hybrid) | simulation with switching elements: modes, constraint torques, events |
 //! | [`equilibrium`](mod@equilibrium) | equilibria by damped Newton, also in a mode |
 //! | [`linear`](mod@linear) | linearisation, transfer functions, polynomials, Bode, damping, modes, linear step responses |
+//! | [`spectrum`](mod@spectrum) | amplitude spectra: the FFT, windows, peaks between bins, orders, resampling, waterfalls |
 //! | [`step_metrics`](mod@step_metrics) | metrics of a step response: the report's, MATLAB's `stepinfo`, accurate ones |
 //! | [`verify`](mod@verify) | a model checked against equations derived by hand |
 //! | [`linalg`](mod@linalg), [`roots`](mod@roots) | LU, elimination, eigenvalues; Brent and Illinois root finders |
@@ -73,6 +74,7 @@ pub mod roots;
 #[cfg(feature = "serde")]
 pub mod serialize;
 pub mod signal;
+pub mod spectrum;
 pub mod step_metrics;
 pub mod verify;
 
@@ -166,6 +168,13 @@ pub use linear::parameter_sweep::{SweepError, SweepPoint, parameter_sweep, sweep
 pub use linear::polynomial::Polynomial;
 pub use linear::step_response::{StepResponse, matlab_step_grid, report_step, step_response, zoh};
 pub use linear::transfer_function::TransferFunction;
+
+// --- spectra ---
+pub use spectrum::{
+    OrderPeak, OrderSlice, OrderSpectrum, Peak, Slice, Spectrum, SpectrumError, SpectrumOptions,
+    Uniform, Window, amplitude_spectrum, order_waterfall, resample_fn, resample_linear,
+    uniform_times, waterfall,
+};
 
 // --- step metrics ---
 pub use step_metrics::report as report_metrics;

@@ -22,6 +22,7 @@ mod readme;
 mod report;
 mod robustness;
 mod simulate;
+mod spectrum;
 mod state_space;
 mod sweep;
 mod switching;

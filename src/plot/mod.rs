@@ -75,8 +75,10 @@ mod modes;
 mod render;
 mod spec;
 mod text;
+mod waterfall;
 
 pub use bode::{BODE_CHART_SIZE, BodeCurve, bode_chart, bode_chart_multi};
 pub use error::PlotError;
 pub use line::{LINE_CHART_SIZE, LineChart, Marker, Series, SeriesStyle, line_chart};
 pub use modes::{MODE_SHAPES_SIZE, mode_shapes_chart};
+pub use waterfall::{Trace, WATERFALL_SIZE, Waterfall, waterfall_chart};

@@ -77,7 +77,13 @@ fn oscillator_peaks_are_the_forcing_times_the_receptance() {
     for (freq, amp) in [(3.0, 1.0), (13.7, 0.4)] {
         let (pf, pa) = peak_near(&v, freq);
         assert!((pf - freq).abs() < 1e-3 * 0.2, "{freq} Hz read {pf}");
-        assert_close(pa, amp * receptance(freq), 1e-4, 0.0, "amplitude at the forcing");
+        assert_close(
+            pa,
+            amp * receptance(freq),
+            1e-4,
+            0.0,
+            "amplitude at the forcing",
+        );
     }
     // The larger response first: 2.32e-3 rad at 3 Hz against 4.0e-4 at 13.7 Hz.
     assert!((num(&v["peaks"][0]["freq_hz"]) - 3.0).abs() < 1e-3);
@@ -116,7 +122,15 @@ fn tiltrotor_peak_in_orders_of_the_output_gear() {
         "--atol",
         "1e-12",
     ];
-    let mut args = vec!["spectrum", "tiltrotor", "--from", "10", "--orders-of", "gear3", "--json"];
+    let mut args = vec![
+        "spectrum",
+        "tiltrotor",
+        "--from",
+        "10",
+        "--orders-of",
+        "gear3",
+        "--json",
+    ];
     args.extend_from_slice(&sim);
     let v = json(&args);
     let of = &v["orders_of"];
@@ -156,10 +170,28 @@ fn tiltrotor_peak_in_orders_of_the_output_gear() {
     assert_close(num(&of["reference_hz"]), mean / TAU, 1e-12, 0.0, "order 1");
     let p = &v["peaks"][0];
     assert!((num(&p["freq_hz"]) - 3.0).abs() < 1e-3, "{p}");
-    assert_close(num(&p["order"]), num(&p["freq_hz"]) / (mean / TAU), 1e-12, 0.0, "order");
-    assert_close(num(&p["order"]), 3.0 / (mean / TAU), 1e-3, 0.0, "order of 3 Hz");
+    assert_close(
+        num(&p["order"]),
+        num(&p["freq_hz"]) / (mean / TAU),
+        1e-12,
+        0.0,
+        "order",
+    );
+    assert_close(
+        num(&p["order"]),
+        3.0 / (mean / TAU),
+        1e-3,
+        0.0,
+        "order of 3 Hz",
+    );
     let orders = nums(&v["order"]);
-    assert_close(orders[1], num(&of["d_order"]), 1e-12, 0.0, "order resolution");
+    assert_close(
+        orders[1],
+        num(&of["d_order"]),
+        1e-12,
+        0.0,
+        "order resolution",
+    );
 }
 
 #[test]
@@ -278,8 +310,14 @@ fn the_text_lists_the_peaks() {
         "1",
     ]);
     assert_eq!(code, 0, "{err}");
-    assert!(out.contains("hann window") && out.contains("peaks"), "{out}");
-    assert!(out.lines().any(|l| l.trim_start().starts_with("3.000")), "{out}");
+    assert!(
+        out.contains("hann window") && out.contains("peaks"),
+        "{out}"
+    );
+    assert!(
+        out.lines().any(|l| l.trim_start().starts_with("3.000")),
+        "{out}"
+    );
 }
 
 #[test]
@@ -287,7 +325,10 @@ fn bad_inputs_are_one_line_usage_errors() {
     let base = ["spectrum", "oscillator", "--input", "torque=sine(0, 1, 3)"];
     for (extra, needle) in [
         (&["--output", "twist"][..], "no output `twist`"),
-        (&["--points", "1000"], "--points 1000 must be a power of two"),
+        (
+            &["--points", "1000"],
+            "--points 1000 must be a power of two",
+        ),
         (&["--points", "8"], "--points 8"),
         (&["--from", "6"], "--from 6"),
         (&["--from", "-1"], "--from -1"),

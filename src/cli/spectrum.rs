@@ -280,7 +280,10 @@ impl<M: Model<N>, const N: usize> Sampler<'_, M, N> {
     fn output(&self, t: f64) -> Option<f64> {
         let (x, mode) = self.traj.sample(t)?;
         let u: Vec<f64> = self.signals.iter().map(|s| s.value(t)).collect();
-        Some(self.m.output_in(self.output, self.p, &x.data.0[0], &u, &mode))
+        Some(
+            self.m
+                .output_in(self.output, self.p, &x.data.0[0], &u, &mode),
+        )
     }
 
     fn speed(&self, row: &[(usize, f64)], t: f64) -> Option<f64> {
@@ -350,8 +353,8 @@ fn waterfall_run<M: Model<N>, const N: usize>(
     }
     let t1 = samples as f64 * dt;
     let window = a.window.window();
-    let signal = sp::resample_fn(|t| s.output(t), 0.0, t1, samples)
-        .map_err(|e| failed("--waterfall", e))?;
+    let signal =
+        sp::resample_fn(|t| s.output(t), 0.0, t1, samples).map_err(|e| failed("--waterfall", e))?;
     let slices = sp::waterfall(&signal, segment_points, a.overlap, window)
         .map_err(|e| failed("--waterfall", e))?;
     let (orders, speed) = match reference {
@@ -359,8 +362,8 @@ fn waterfall_run<M: Model<N>, const N: usize>(
             let speed = sp::resample_fn(|t| s.speed(&r.row, t), 0.0, t1, samples)
                 .map_err(|e| failed("--waterfall", e))?;
             // A segment where the body stands still has no orders; the Hz waterfall stands.
-            let orders = sp::order_waterfall(&signal, &speed.values, segment_points, a.overlap, window)
-                .ok();
+            let orders =
+                sp::order_waterfall(&signal, &speed.values, segment_points, a.overlap, window).ok();
             (orders, Some(speed))
         }
         None => (None, None),
@@ -481,11 +484,7 @@ fn waterfall_svg<M: Model<N>, const N: usize>(
         .slices
         .iter()
         .map(|sl| {
-            let n = sl
-                .spectrum
-                .freq_hz
-                .partition_point(|f| *f <= x_max)
-                .max(2);
+            let n = sl.spectrum.freq_hz.partition_point(|f| *f <= x_max).max(2);
             Trace {
                 t: sl.t_mid,
                 x: sl.spectrum.freq_hz[..n].to_vec(),
@@ -585,7 +584,9 @@ impl VariantVisitor for Visit<'_> {
         let window = a.window.window();
         let record = sp::resample_fn(|t| s.output(t), c.from, a.t_end, a.points)
             .map_err(|e| failed("the record", e))?;
-        let spectrum = record.spectrum(window).map_err(|e| failed("the spectrum", e))?;
+        let spectrum = record
+            .spectrum(window)
+            .map_err(|e| failed("the spectrum", e))?;
         let reference = match (&a.orders_of, row) {
             (Some(body), Some(row)) => {
                 let mean_speed = s.mean_speed(&row, c.from, a.t_end);
@@ -622,7 +623,10 @@ impl VariantVisitor for Visit<'_> {
 
         // Files first: an unwritable destination fails the command before anything prints.
         if let Some(path) = &a.csv {
-            common::write_file(path, csv_text(&spectrum, unit, reference.as_ref())?.as_bytes())?;
+            common::write_file(
+                path,
+                csv_text(&spectrum, unit, reference.as_ref())?.as_bytes(),
+            )?;
         }
         if let Some(path) = &a.svg {
             let svg = svg_text::<M, N>(
@@ -762,11 +766,19 @@ impl VariantVisitor for Visit<'_> {
                 } else {
                     format!("amplitude ({unit})")
                 },
-                if reference.is_some() { "           order" } else { "" }
+                if reference.is_some() {
+                    "           order"
+                } else {
+                    ""
+                }
             );
             for pk in &peaks {
                 match order(pk.freq_hz) {
-                    Some(o) => outln!("    {:>14.6}  {:>14.6e}  {o:>14.6}", pk.freq_hz, pk.amplitude),
+                    Some(o) => outln!(
+                        "    {:>14.6}  {:>14.6e}  {o:>14.6}",
+                        pk.freq_hz,
+                        pk.amplitude
+                    ),
                     None => outln!("    {:>14.6}  {:>14.6e}", pk.freq_hz, pk.amplitude),
                 }
             }

@@ -15,6 +15,8 @@
 //!   shared logarithmic frequency axis in rad/s, resonance peaks marked (the report's
 //!   Figure 6).
 //! * [`mode_shapes_chart`]: mode shapes as polylines over the model's coordinates.
+//! * [`waterfall_chart`]: short-time spectra stacked over time (a run-up's waterfall), with
+//!   order lines over them.
 //!
 //! Every function validates its data first and returns a [`PlotError`] naming the series and
 //! the index of the first bad value; none panics on bad data.
@@ -60,7 +62,7 @@
 //!   labelled dots, axis kinds and descriptions).
 //! * `layout`: plot areas, axes with their ticks, legend and annotation boxes, from a spec.
 //! * `render`: a laid-out spec drawn to SVG with plotters.
-//! * `line`, `bode`, `modes`: the public charts, their input types and default sizes; each
+//! * `line`, `bode`, `modes`, `waterfall`: the public charts, their input types and default sizes; each
 //!   checks its input, builds a spec and renders it.
 //!
 //! This file only declares the modules and re-exports the public items.

@@ -49,7 +49,7 @@ pub struct Waterfall {
 
 /// Draws `w` as an SVG document of `width × height` pixels ([`WATERFALL_SIZE`] is a good
 /// default): every trace one `<polyline>` in the first palette colour, its baseline at its
-/// time and its largest amplitude [`RISE`] trace spacings high for the chart's largest
+/// time and its largest amplitude 2.5 trace spacings high for the chart's largest
 /// amplitude; the lines over them dashed or solid as their style says, each in the legend.
 ///
 /// # Errors
@@ -79,32 +79,26 @@ pub fn waterfall_chart(w: &Waterfall, width: u32, height: u32) -> Result<String,
         .iter()
         .flat_map(|t| t.amplitude.iter().map(|a| a.abs()))
         .fold(0.0_f64, f64::max);
-    let scale = if top > 0.0 {
-        RISE * spacing / top
-    } else {
-        0.0
-    };
+    let scale = if top > 0.0 { RISE * spacing / top } else { 0.0 };
     let mut curves: Vec<Curve> = w
         .traces
         .iter()
         .enumerate()
-        .map(|(i, tr)| {
-            Curve {
-                label: if i == 0 {
-                    format!("spectra (largest {top:.3e})")
-                } else {
-                    String::new()
-                },
-                pts: tr
-                    .x
-                    .iter()
-                    .zip(&tr.amplitude)
-                    .map(|(x, a)| (*x, tr.t + scale * a))
-                    .collect(),
-                colour: text::palette(0),
-                dashed: false,
-                dots: false,
-            }
+        .map(|(i, tr)| Curve {
+            label: if i == 0 {
+                format!("spectra (largest {top:.3e})")
+            } else {
+                String::new()
+            },
+            pts: tr
+                .x
+                .iter()
+                .zip(&tr.amplitude)
+                .map(|(x, a)| (*x, tr.t + scale * a))
+                .collect(),
+            colour: text::palette(0),
+            dashed: false,
+            dots: false,
         })
         .collect();
     for (i, s) in w.lines.iter().enumerate() {

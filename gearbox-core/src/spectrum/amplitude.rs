@@ -286,7 +286,11 @@ mod tests {
         let x = sines(n, dt, 0.0, &[(2.5, 20.0 * df, 0.3)]);
         for w in Window::ALL {
             let s = amplitude_spectrum(&x, dt, w).unwrap();
-            assert!((s.amplitude[20] - 2.5).abs() < 1e-12, "{w}: {}", s.amplitude[20]);
+            assert!(
+                (s.amplitude[20] - 2.5).abs() < 1e-12,
+                "{w}: {}",
+                s.amplitude[20]
+            );
             let p = s.peaks(1, 0.0)[0];
             assert_eq!(p.bin, 20);
             assert!((p.freq_hz - 20.0 * df).abs() < 1e-9 * df, "{w}: {p:?}");
@@ -307,7 +311,8 @@ mod tests {
             (2.2, 31.4159, -0.7),
         ];
         let x = sines(n, dt, 0.75, &parts);
-        for (w, amp_tol, freq_tol_bins) in [(Window::Hann, 1e-4, 2e-4), (Window::FlatTop, 2e-4, 1e-2)]
+        for (w, amp_tol, freq_tol_bins) in
+            [(Window::Hann, 1e-4, 2e-4), (Window::FlatTop, 2e-4, 1e-2)]
         {
             let s = amplitude_spectrum(&x, dt, w).unwrap();
             assert!((s.dc - 0.75).abs() < 1e-3, "{w}: dc {}", s.dc);
@@ -341,7 +346,10 @@ mod tests {
         let x = sines(n, dt, 0.0, &[(1.0, 100.5 * df, 0.0)]);
         let s = amplitude_spectrum(&x, dt, Window::Hann).unwrap();
         let raw = s.amplitude[100].max(s.amplitude[101]);
-        assert!((raw - (1.0 - Window::Hann.scalloping_loss())).abs() < 1e-4, "{raw}");
+        assert!(
+            (raw - (1.0 - Window::Hann.scalloping_loss())).abs() < 1e-4,
+            "{raw}"
+        );
         let p = s.peaks(1, 0.0)[0];
         assert!((p.amplitude - 1.0).abs() < 1e-5 && (p.freq_hz / df - 100.5).abs() < 1e-5);
     }
@@ -366,14 +374,25 @@ mod tests {
     fn parseval_for_the_scaled_spectrum() {
         // Rectangular window, mean-free signal: Σx²/N = ½Σ_{0<k<N/2} a_k² + a_{N/2}².
         let (n, dt) = (512, 1e-2);
-        let x = sines(n, dt, 0.0, &[(1.0, 3.3, 0.0), (0.5, 11.7, 1.0), (0.1, 40.1, 2.0)]);
+        let x = sines(
+            n,
+            dt,
+            0.0,
+            &[(1.0, 3.3, 0.0), (0.5, 11.7, 1.0), (0.1, 40.1, 2.0)],
+        );
         let mean = x.iter().sum::<f64>() / n as f64;
         let power: f64 = x.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / n as f64;
         let s = amplitude_spectrum(&x, dt, Window::Rectangular).unwrap();
         let last = s.amplitude.len() - 1;
-        let spectral: f64 = s.amplitude[1..last].iter().map(|a| 0.5 * a * a).sum::<f64>()
+        let spectral: f64 = s.amplitude[1..last]
+            .iter()
+            .map(|a| 0.5 * a * a)
+            .sum::<f64>()
             + s.amplitude[last].powi(2);
-        assert!((power - spectral).abs() < 1e-12 * power, "{power} vs {spectral}");
+        assert!(
+            (power - spectral).abs() < 1e-12 * power,
+            "{power} vs {spectral}"
+        );
     }
 
     #[test]

@@ -175,7 +175,11 @@ mod tests {
         let a = one_sided_amplitude(&x).unwrap();
         assert_eq!(a.len(), n / 2 + 1);
         assert!((a[0] - 0.5).abs() < 1e-14 && (a[5] - 2.0).abs() < 1e-14);
-        assert!(a.iter().enumerate().all(|(k, v)| k == 0 || k == 5 || *v < 1e-13));
+        assert!(
+            a.iter()
+                .enumerate()
+                .all(|(k, v)| k == 0 || k == 5 || *v < 1e-13)
+        );
     }
 
     #[test]

@@ -2,7 +2,7 @@
 //! peaks with sub-bin interpolation, orders of a reference speed, resampling onto a uniform
 //! grid and short-time spectra (waterfalls), one per file:
 //!
-//! * [`fft`]: the iterative radix-2 complex FFT and a real-input helper;
+//! * [`fft`](mod@fft): the iterative radix-2 complex FFT and a real-input helper;
 //! * [`window`]: the cosine-sum windows (rectangular, Hann, flat-top), their coherent gain,
 //!   equivalent noise bandwidth and kernel;
 //! * [`amplitude`]: [`amplitude_spectrum`], its [`Spectrum`], peaks and orders;

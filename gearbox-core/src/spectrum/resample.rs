@@ -107,7 +107,10 @@ pub fn resample_linear(
             detail: format!("{} times, {} values", t.len(), y.len()),
         });
     }
-    if let Some(i) = t.windows(2).position(|w| !(w[0] <= w[1])) {
+    if let Some(i) = t
+        .windows(2)
+        .position(|w| w[0].partial_cmp(&w[1]).is_none_or(|o| o.is_gt()))
+    {
         return Err(SpectrumError::BadTimes {
             detail: format!("t[{}] = {} after t[{i}] = {}", i + 1, t[i + 1], t[i]),
         });
@@ -147,7 +150,11 @@ mod tests {
         let u = resample_linear(&t, &y, 0.0, 2.0, 8).unwrap();
         assert_eq!(u.dt, 0.25);
         for (s, v) in u.times().iter().zip(&u.values) {
-            let want = if *s < 1.0 { 2.0 * s } else { 5.0 + 2.0 * (s - 1.0) };
+            let want = if *s < 1.0 {
+                2.0 * s
+            } else {
+                5.0 + 2.0 * (s - 1.0)
+            };
             assert!((v - want).abs() < 1e-12, "t = {s}: {v} vs {want}");
         }
     }

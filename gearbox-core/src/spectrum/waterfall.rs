@@ -41,10 +41,7 @@ fn starts(n: usize, segment: usize, overlap: f64) -> Result<Vec<usize>, Spectrum
         return Err(SpectrumError::BadOverlap { overlap });
     }
     if segment > n {
-        return Err(SpectrumError::SegmentTooLong {
-            segment,
-            record: n,
-        });
+        return Err(SpectrumError::SegmentTooLong { segment, record: n });
     }
     let hop = ((segment as f64 * (1.0 - overlap)).round() as usize).max(1);
     Ok((0..=(n - segment) / hop).map(|j| j * hop).collect())
@@ -67,11 +64,7 @@ pub fn waterfall(
         .map(|s| {
             Ok(Slice {
                 t_mid: signal.t0 + (s as f64 + segment as f64 / 2.0) * signal.dt,
-                spectrum: amplitude_spectrum(
-                    &signal.values[s..s + segment],
-                    signal.dt,
-                    window,
-                )?,
+                spectrum: amplitude_spectrum(&signal.values[s..s + segment], signal.dt, window)?,
             })
         })
         .collect()
@@ -123,7 +116,10 @@ mod tests {
 
     #[test]
     fn segments_and_their_midpoints() {
-        assert_eq!(starts(1024, 256, 0.5).unwrap(), vec![0, 128, 256, 384, 512, 640, 768]);
+        assert_eq!(
+            starts(1024, 256, 0.5).unwrap(),
+            vec![0, 128, 256, 384, 512, 640, 768]
+        );
         assert_eq!(starts(256, 256, 0.0).unwrap(), vec![0]);
         assert!(starts(100, 256, 0.5).is_err() && starts(1024, 256, 1.0).is_err());
         let u = Uniform {

@@ -169,7 +169,10 @@ mod tests {
                     .sum();
                 let want = direct.norm() / v.iter().sum::<f64>();
                 let got = w.kernel(delta, n);
-                assert!((got - want).abs() < 1e-12, "{w} δ = {delta}: {got} vs {want}");
+                assert!(
+                    (got - want).abs() < 1e-12,
+                    "{w} δ = {delta}: {got} vs {want}"
+                );
             }
         }
     }

@@ -120,8 +120,9 @@ pub struct Args {
     /// Logarithmic amplitude axis in the --svg plot.
     #[arg(long)]
     pub log_y: bool,
-    /// Right end of the plots' x axis (Hz, or orders in --svg with --orders-of). Default: a
-    /// quarter beyond the highest bin above --threshold of the largest.
+    /// Right end of the plots' x axis, in Hz (in orders of the --orders-of body where given,
+    /// for both plots). Default: a quarter beyond the highest bin above --threshold of the
+    /// largest.
     #[arg(long)]
     pub x_max: Option<f64>,
     /// Write a waterfall of the whole run to this SVG file: short-time spectra stacked over
@@ -621,12 +622,12 @@ impl VariantVisitor for Visit<'_> {
         let title = title::<M, N>(&run.signals);
         let unit = M::OUTPUT_UNITS.get(k).copied().unwrap_or("");
 
-        // Files first: an unwritable destination fails the command before anything prints.
+        // Every file's text first, then the files, then the report: a plot that cannot be
+        // drawn leaves no file behind, and an unwritable destination fails the command
+        // before anything prints.
+        let mut files: Vec<(&PathBuf, String)> = Vec::new();
         if let Some(path) = &a.csv {
-            common::write_file(
-                path,
-                csv_text(&spectrum, unit, reference.as_ref())?.as_bytes(),
-            )?;
+            files.push((path, csv_text(&spectrum, unit, reference.as_ref())?));
         }
         if let Some(path) = &a.svg {
             let svg = svg_text::<M, N>(
@@ -637,19 +638,25 @@ impl VariantVisitor for Visit<'_> {
                 title.clone(),
                 k,
             )?;
-            common::write_file(path, svg.as_bytes())?;
+            files.push((path, svg));
         }
         if let (Some(path), Some(w)) = (&a.waterfall, &waterfall) {
+            // The waterfall is in Hz; --x-max is in orders with --orders-of.
             let x_max = match (a.x_max, &reference) {
-                (Some(x), _) => x,
-                _ => w
-                    .slices
-                    .iter()
-                    .map(|sl| auto_x_max(&sl.spectrum, a.threshold))
-                    .fold(auto_x_max(&spectrum, a.threshold), f64::max),
+                (Some(x), Some(r)) => x * r.mean_speed.abs() / TAU,
+                (Some(x), None) => x,
+                // The record's range (its finer resolution finds where the content ends),
+                // at least eight of the segments' coarser bins.
+                (None, _) => {
+                    let df = w.slices.first().map_or(0.0, |sl| sl.spectrum.df);
+                    auto_x_max(&spectrum, a.threshold).max(8.0 * df)
+                }
             };
             let svg = waterfall_svg::<M, N>(w, x_max, reference.as_ref(), &c, title.clone(), k)?;
-            common::write_file(path, svg.as_bytes())?;
+            files.push((path, svg));
+        }
+        for (path, text) in &files {
+            common::write_file(path, text.as_bytes())?;
         }
 
         if a.json {

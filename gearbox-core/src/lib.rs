@@ -20,6 +20,7 @@
 //! | [`campbell`](mod@campbell) | shaft and mesh orders, operating points at a speed, Campbell diagrams and critical speeds |
 //! | [`linear`](mod@linear) | linearisation, transfer functions, polynomials, Bode, damping, modes, linear step responses |
 //! | [`periodic`](mod@periodic) | periodic steady states by shooting, Floquet multipliers and stability, harmonics, continuation |
+//! | [`spectrum`](mod@spectrum) | amplitude spectra: the FFT, windows, peaks between bins, orders, resampling, waterfalls |
 //! | [`step_metrics`](mod@step_metrics) | metrics of a step response: the report's, MATLAB's `stepinfo`, accurate ones |
 //! | [`verify`](mod@verify) | a model checked against equations derived by hand |
 //! | [`linalg`](mod@linalg), [`roots`](mod@roots) | LU, elimination, eigenvalues; Brent and Illinois root finders |
@@ -77,6 +78,7 @@ pub mod roots;
 #[cfg(feature = "serde")]
 pub mod serialize;
 pub mod signal;
+pub mod spectrum;
 pub mod step_metrics;
 pub mod verify;
 
@@ -181,6 +183,13 @@ pub use periodic::mesh_response::{DteOptions, DtePoint, dte_sweep};
 pub use periodic::{
     ContinuationPoint, Fourier, Harmonic, OrbitSamples, Period, PeriodicError, PeriodicOrbit,
     ShootingOptions, Stability, floquet_multipliers, monodromy, sample_orbit, shoot,
+};
+
+// --- spectra ---
+pub use spectrum::{
+    OrderPeak, OrderSlice, OrderSpectrum, Peak, Slice, Spectrum, SpectrumError, SpectrumOptions,
+    Uniform, Window, amplitude_spectrum, order_waterfall, resample_fn, resample_linear,
+    uniform_times, waterfall,
 };
 
 // --- step metrics ---

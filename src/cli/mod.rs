@@ -56,6 +56,7 @@ mod models;
 mod report;
 mod set;
 mod simulate;
+mod spectrum;
 mod sweep;
 
 use std::ffi::OsString;
@@ -91,6 +92,8 @@ pub enum Command {
     Campbell(campbell::Args),
     /// Dynamic transmission error of an excited mesh against its mean speed (periodic orbits, Floquet stability).
     Dte(dte::Args),
+    /// Amplitude spectrum of a simulated output: peaks, orders of a body, a waterfall.
+    Spectrum(spectrum::Args),
     /// Reproduce the report's tables (report-compatible) beside the corrected analysis.
     Report(report::Args),
     /// Measure the solvers and the report computation on this machine.
@@ -252,6 +255,7 @@ pub fn run<C: Catalog>(cli: Cli, catalog: &C) -> Result<(), CliError> {
         Command::Sweep(a) => sweep::run(a, catalog),
         Command::Campbell(a) => campbell::run(a, catalog),
         Command::Dte(a) => dte::run(a, catalog),
+        Command::Spectrum(a) => spectrum::run(a, catalog),
         Command::Report(a) => report::run(a),
         Command::Bench(a) => bench::run(a),
         Command::Conformance(a) => conformance::run(a),

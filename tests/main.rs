@@ -14,6 +14,7 @@ mod energy;
 mod events;
 mod figures;
 mod jacobians;
+mod mesh_excitation;
 mod nonlinear_springs;
 mod planetary;
 mod plots;

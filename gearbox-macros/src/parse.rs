@@ -246,7 +246,8 @@ impl Parse for Item {
                 let content;
                 braced!(content in input);
                 while !content.is_empty() {
-                    if content.peek(Ident) && content.peek2(Token![:]) && !content.peek2(Token![::]) {
+                    if content.peek(Ident) && content.peek2(Token![:]) && !content.peek2(Token![::])
+                    {
                         fields.push(parse_property(&content)?);
                     } else {
                         treatments.push(parse_treatment(&content)?);

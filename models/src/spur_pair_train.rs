@@ -28,7 +28,7 @@ gearbox_core::gear_train! {
         /// Relative amplitude of the mesh-stiffness variation [1]
         param eps = 0.2;
         /// Amplitude of the static transmission error [m]
-        param e_te = 5.0e-6;
+        param e_te = 5.0e-7;
         /// Imposed mean speed of the pinion (the mesh phase runs at z_p·omega) [rad/s]
         param omega = 157.07963267948966;
         /// Viscous brake on the gear (the load) [N·m·s/rad]

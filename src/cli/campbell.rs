@@ -31,7 +31,9 @@ use serde_json::json;
 use super::common::{self, ModelArgs, check_writable, write_file};
 use super::{CliError, print_json};
 use gearbox::plot::{LINE_CHART_SIZE, LineChart, Marker, Series, line_chart};
-use gearbox::{Campbell, CampbellOptions, Catalog, ExcitationKind, Model, ParamSet, VariantVisitor};
+use gearbox::{
+    Campbell, CampbellOptions, Catalog, ExcitationKind, Model, ParamSet, VariantVisitor,
+};
 
 #[derive(clap::Args, Debug)]
 #[command(
@@ -94,7 +96,12 @@ pub fn chart(c: &Campbell, title: &str, (lo, hi): (f64, f64), harmonics: usize) 
             .colour(0),
         );
     }
-    let nd = c.points.iter().map(|p| p.damped_hz.len()).max().unwrap_or(0);
+    let nd = c
+        .points
+        .iter()
+        .map(|p| p.damped_hz.len())
+        .max()
+        .unwrap_or(0);
     for k in 0..nd {
         let pts: Vec<(f64, f64)> = c
             .points
@@ -126,7 +133,8 @@ pub fn chart(c: &Campbell, title: &str, (lo, hi): (f64, f64), harmonics: usize) 
             } else {
                 String::new()
             };
-            let mut s = Series::new(label, vec![lo, end], vec![slope * lo, slope * end]).colour(colour);
+            let mut s =
+                Series::new(label, vec![lo, end], vec![slope * lo, slope * end]).colour(colour);
             if h > 1 {
                 s = s.dashed();
             }
@@ -200,9 +208,9 @@ impl VariantVisitor for Visit<'_> {
         let drive = common::input_index::<M, N>("--drive", a.drive.as_deref())?;
         let mut inputs = vec![0.0; M::INPUTS.len()];
         for s in &a.model.input {
-            let (name, value) = s.split_once('=').ok_or_else(|| {
-                CliError::Usage(format!("--input expects NAME=VALUE, got `{s}`"))
-            })?;
+            let (name, value) = s
+                .split_once('=')
+                .ok_or_else(|| CliError::Usage(format!("--input expects NAME=VALUE, got `{s}`")))?;
             let i = common::input_index::<M, N>("--input", Some(name.trim()))?;
             if i == drive {
                 return Err(CliError::Usage(format!(
@@ -210,7 +218,9 @@ impl VariantVisitor for Visit<'_> {
                 )));
             }
             inputs[i] = value.trim().parse().map_err(|_| {
-                CliError::Usage(format!("--input {s}: a Campbell diagram needs a constant value"))
+                CliError::Usage(format!(
+                    "--input {s}: a Campbell diagram needs a constant value"
+                ))
             })?;
         }
         let rpm = gearbox::sweep_values(lo, hi, a.points, false);
@@ -238,7 +248,12 @@ impl VariantVisitor for Visit<'_> {
             write_file(path, svg.as_bytes())?;
         }
         if let Some(path) = &a.csv {
-            let nd = c.points.iter().map(|p| p.damped_hz.len()).max().unwrap_or(0);
+            let nd = c
+                .points
+                .iter()
+                .map(|p| p.damped_hz.len())
+                .max()
+                .unwrap_or(0);
             let mut w = csv::Writer::from_writer(Vec::new());
             let mut head = vec![
                 "speed [rpm]".to_string(),
@@ -250,8 +265,12 @@ impl VariantVisitor for Visit<'_> {
             w.write_record(&head).map_err(row_err)?;
             for pt in &c.points {
                 let mut row = vec![pt.rpm.to_string(), pt.drive.to_string()];
-                row.extend((0..nd).map(|k| pt.damped_hz.get(k).map_or(String::new(), |v| v.to_string())));
-                row.extend((0..nd).map(|k| pt.zeta.get(k).map_or(String::new(), |v| v.to_string())));
+                row.extend(
+                    (0..nd).map(|k| pt.damped_hz.get(k).map_or(String::new(), |v| v.to_string())),
+                );
+                row.extend(
+                    (0..nd).map(|k| pt.zeta.get(k).map_or(String::new(), |v| v.to_string())),
+                );
                 w.write_record(&row).map_err(row_err)?;
             }
             let bytes = w

@@ -251,7 +251,11 @@ pub fn write_file(path: &Path, bytes: &[u8]) -> Result<(), CliError> {
 
 /// A range `A..B` of a flag (`--range 100..3000`): two finite numbers, `A < B`.
 pub fn range(flag: &str, s: &str) -> Result<(f64, f64), CliError> {
-    let bad = || CliError::Usage(format!("{flag} expects A..B (two numbers, A < B), got `{s}`"));
+    let bad = || {
+        CliError::Usage(format!(
+            "{flag} expects A..B (two numbers, A < B), got `{s}`"
+        ))
+    };
     let (a, b) = s.split_once("..").ok_or_else(bad)?;
     let (a, b): (f64, f64) = (
         a.trim().parse().map_err(|_| bad())?,

@@ -127,7 +127,11 @@ impl VariantVisitor for Visit<'_> {
                 M::TRAIN,
                 a.mesh,
                 gearbox::catalog::hint(&a.mesh, &names),
-                if names.is_empty() { "none".to_string() } else { names.join(", ") }
+                if names.is_empty() {
+                    "none".to_string()
+                } else {
+                    names.join(", ")
+                }
             )));
         };
         let Some(phase_state) = mesh.phase_state else {
@@ -147,7 +151,11 @@ impl VariantVisitor for Visit<'_> {
             .iter()
             .position(|i| i.name == speed_name)
             .ok_or_else(|| CliError::Failed(format!("no parameter `{speed_name}`")))?;
-        if a.model.set.iter().any(|s| s.split('=').next().map(str::trim) == Some(speed_name)) {
+        if a.model
+            .set
+            .iter()
+            .any(|s| s.split('=').next().map(str::trim) == Some(speed_name))
+        {
             return Err(CliError::Usage(format!(
                 "--set {speed_name}: the imposed mean speed is what `dte` sweeps"
             )));
@@ -167,7 +175,10 @@ impl VariantVisitor for Visit<'_> {
             .iter()
             .position(|l| l.ends_with(&force_line) && l.split(" = ").count() == 2);
         let rpm = gearbox::sweep_values(lo, hi, a.points, false);
-        let speeds: Vec<f64> = rpm.iter().map(|r| r * std::f64::consts::TAU / 60.0).collect();
+        let speeds: Vec<f64> = rpm
+            .iter()
+            .map(|r| r * std::f64::consts::TAU / 60.0)
+            .collect();
         let opts = DteOptions {
             samples: a.samples,
             ..DteOptions::default()
@@ -213,7 +224,9 @@ impl VariantVisitor for Visit<'_> {
             let series = vec![
                 Series::new("peak-to-peak", x.clone(), um(&|p| p.peak_to_peak)).colour(0),
                 Series::new("1st mesh harmonic", x.clone(), um(&|p| p.amplitude)).colour(1),
-                Series::new("mean", x.clone(), um(&|p| p.mean)).colour(2).dashed(),
+                Series::new("mean", x.clone(), um(&|p| p.mean))
+                    .colour(2)
+                    .dashed(),
             ];
             let mut markers: Vec<Marker> = Vec::new();
             for (i, (from, to)) in bands.iter().enumerate() {

@@ -140,8 +140,7 @@ pub fn operating_point<M: Model<N>, const N: usize>(
             let mut un = u.clone();
             un[drive] += lambda * dz[N];
             let rn_new = residual(&xn, &un);
-            if rn_new.norm() <= (1.0 - 1e-4 * lambda) * r.norm() || rn_new.amax() <= 1e-10 * scale
-            {
+            if rn_new.norm() <= (1.0 - 1e-4 * lambda) * r.norm() || rn_new.amax() <= 1e-10 * scale {
                 x = xn;
                 u = un;
                 r = rn_new;

@@ -82,7 +82,10 @@ pub fn orders<M: Model<N>, const N: usize>(
     let mut out: Vec<Excitation> = Vec::new();
     let mut shaft_orders: Vec<(f64, Vec<&str>)> = Vec::new();
     for (name, row) in model.quantities(p) {
-        let Some(b) = name.strip_prefix("speed(").and_then(|r| r.strip_suffix(')')) else {
+        let Some(b) = name
+            .strip_prefix("speed(")
+            .and_then(|r| r.strip_suffix(')'))
+        else {
             continue;
         };
         let w: f64 = row.iter().map(|&(i, c)| c * xa[i]).sum();

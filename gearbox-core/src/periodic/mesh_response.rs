@@ -12,19 +12,46 @@
 
 use nalgebra::SVector;
 
-use super::continuation::continuation;
+use super::continuation::ContinuationPoint;
 use super::harmonics::{fourier, peak_to_peak};
-use super::shooting::sample_orbit;
+use super::shooting::{sample_orbit, shoot};
 use super::{Period, ShootingOptions, Stability};
 use crate::model::{Model, SwitchMode};
 use crate::ode::system::Plant;
+
+/// A first guess: the steady state with the phase frozen at 0 (the mean speeds and the
+/// static deflection, which a free rotation with little drag would take many periods to
+/// settle to), by Newton on `f(x) = 0` with the phase's equation replaced by `φ = 0`; zero if
+/// that fails.
+fn frozen_guess<M: Model<N>, const N: usize>(
+    model: &M,
+    p: &[f64],
+    u: &[f64],
+    phase_state: usize,
+) -> SVector<f64, N> {
+    let fj = |x: &SVector<f64, N>| {
+        let (mut f, mut j) = crate::model::derivatives::jacobian_x(model, p, x, u);
+        f[phase_state] = x[phase_state];
+        for c in 0..N {
+            j[(phase_state, c)] = if c == phase_state { 1.0 } else { 0.0 };
+        }
+        (f, j)
+    };
+    crate::equilibrium::newton(fj, &crate::equilibrium::EquilibriumOptions::default())
+        .map(|e| e.x)
+        .unwrap_or_else(|_| SVector::zeros())
+}
 
 /// Options of [`dte_sweep`].
 #[derive(Clone, Debug)]
 pub struct DteOptions {
     /// Samples per mesh period for the harmonics and extrema. Default 256.
     pub samples: usize,
-    /// The shooting solver's options. Default [`ShootingOptions::default`].
+    /// The shooting solver's options. Default [`ShootingOptions::default`] with the
+    /// integration at `rtol` 1e-12, `atol` 1e-15 and the Newton tolerance `tol` 1e-8: the
+    /// residual is dominated by the speeds (hundreds of rad/s) while the DTE is of microns,
+    /// so the residual's floor is the speeds' integration error; the DTE's accuracy is the
+    /// integration's (`atol` on metres).
     pub shooting: ShootingOptions,
 }
 
@@ -32,7 +59,12 @@ impl Default for DteOptions {
     fn default() -> Self {
         DteOptions {
             samples: 256,
-            shooting: ShootingOptions::default(),
+            shooting: ShootingOptions {
+                rtol: 1e-12,
+                atol: 1e-15,
+                tol: 1e-8,
+                ..ShootingOptions::default()
+            },
         }
     }
 }
@@ -95,7 +127,24 @@ pub fn dte_sweep<M: Model<N>, const N: usize>(
             },
         )
     };
-    let points = continuation(speeds, 0.0, SVector::zeros(), &opts.shooting, build);
+    // Continuation by hand: the period of an imposed phase is known exactly, so only the
+    // state is carried from the previous speed (the last good orbit's).
+    let mut last: Option<SVector<f64, N>> = None;
+    let points: Vec<ContinuationPoint<N>> = speeds
+        .iter()
+        .map(|&w| {
+            let (plant, period) = build(w);
+            let guess = last.unwrap_or_else(|| frozen_guess(model, &plant.p, u, phase_state));
+            let mut result = shoot(&plant, period, 0.0, guess, &opts.shooting);
+            if result.is_err() && last.is_some() {
+                result = shoot(&plant, period, 0.0, SVector::zeros(), &opts.shooting);
+            }
+            if let Ok(o) = &result {
+                last = Some(o.x0);
+            }
+            ContinuationPoint { value: w, result }
+        })
+        .collect();
     let mode = SwitchMode::default();
     points
         .into_iter()

@@ -228,11 +228,7 @@ pub fn excitation_lets(
                     Sym::Raw(format!("d/d{phi_text}({text})"), quote!(#b)),
                 )
             }
-            None => (
-                TokenStream::new(),
-                Sym::Num(default),
-                Sym::zero(),
-            ),
+            None => (TokenStream::new(), Sym::Num(default), Sym::zero()),
         }
     };
     let (c1, variation, variation_rate) = pair(&x.variation, "__kv", "__dkv", 1.0);
@@ -289,7 +285,10 @@ pub fn forces(train: &Train, v: &Variant) -> Forces {
                 code.extend(bind(&format!("__de{i}"), &dd));
                 let re = Sym::add(vec![
                     (false, rname.clone()),
-                    (false, Sym::mul2(ex.error_rate.clone(), ex.phase_rate.clone())),
+                    (
+                        false,
+                        Sym::mul2(ex.error_rate.clone(), ex.phase_rate.clone()),
+                    ),
                 ]);
                 code.extend(bind(&format!("__re{i}"), &re));
                 (
@@ -309,9 +308,7 @@ pub fn forces(train: &Train, v: &Variant) -> Forces {
             (Some(sp), Some(sc)) => Some(Sym::mul2(sc, sp)),
             (sp, _) => sp,
         };
-        let damper = e
-            .damping
-            .map(|c| Sym::mul2(train.value_sym(c), damp_rate));
+        let damper = e.damping.map(|c| Sym::mul2(train.value_sym(c), damp_rate));
         if let (Some(play), Some(d), Some(c)) = (e.play, &d, v.backlash_switch(i)) {
             // Backlash: the spring and damper act outside the gap, as the phase says.
             let krate = &train.krate;
@@ -598,7 +595,11 @@ pub fn phase_rate(train: &Train, v: &Variant, e: usize) -> Sym {
 /// A law of the mesh phase and its derivative at `phi`, exactly, by a nested dual number:
 /// the law runs as a generic function of `Dual<D>` with the parameters lifted (code of a
 /// `(D, D)` pair).
-pub fn phase_law_pair(train: &Train, law: &crate::model::UserLaw, phi: &TokenStream) -> TokenStream {
+pub fn phase_law_pair(
+    train: &Train,
+    law: &crate::model::UserLaw,
+    phi: &TokenStream,
+) -> TokenStream {
     let krate = &train.krate;
     let body = expr::generic(&law.body);
     let var = law.var.clone().unwrap_or_else(|| format_ident!("phi"));

@@ -51,10 +51,7 @@ pub fn energy_power(train: &Train, v: &Variant) -> (Sym, Sym, Sym) {
             let kv = ex.variation.code();
             potential.push(Sym::mul2(
                 Sym::Num(2.0),
-                Sym::Raw(
-                    String::new(),
-                    quote!({ #exc let __dd: D = #de; #kv * #en }),
-                ),
+                Sym::Raw(String::new(), quote!({ #exc let __dd: D = #de; #kv * #en })),
             ));
             // The excitation's power (an external source): (v'(φ)·E(δ_e) + f·e'(φ))·φ̇,
             // from the forces' lets.

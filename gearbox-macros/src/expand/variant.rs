@@ -133,7 +133,9 @@ fn toothed(train: &Train, v: &Variant) -> TokenStream {
     let rows = train.toothed.iter().map(|t| {
         let name = &t.name;
         let kind = match t.kind {
-            crate::model::TreatedKind::Planetary => quote!(#krate::__private::ToothedKind::Planetary),
+            crate::model::TreatedKind::Planetary => {
+                quote!(#krate::__private::ToothedKind::Planetary)
+            }
             _ => quote!(#krate::__private::ToothedKind::Mesh),
         };
         let (gear, other, housing) = (body(t.gear), body(t.other), body(t.housing));
@@ -141,9 +143,11 @@ fn toothed(train: &Train, v: &Variant) -> TokenStream {
             .elements
             .iter()
             .position(|e| e.name == t.name && e.excitation.is_some());
-        let phase_state = match excited
-            .and_then(|e| v.states.iter().position(|s| *s == crate::derive::State::Phase(e)))
-        {
+        let phase_state = match excited.and_then(|e| {
+            v.states
+                .iter()
+                .position(|s| *s == crate::derive::State::Phase(e))
+        }) {
             Some(s) => quote!(::core::option::Option::Some(#s)),
             None => quote!(::core::option::Option::None),
         };

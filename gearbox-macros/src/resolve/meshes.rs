@@ -60,7 +60,10 @@ fn phase_law(names: &Names, cx: &Ctxt, e: &syn::Expr, role: &str, mesh: &str) ->
         &c.body,
         &known,
         &format!("{role} law of mesh `{mesh}`"),
-        &format!("the law may use the phase `{var}` and the {}", names.param_hint()),
+        &format!(
+            "the law may use the phase `{var}` and the {}",
+            names.param_hint()
+        ),
     );
     Some(UserLaw {
         var: Some(var),

@@ -65,7 +65,9 @@ pub(super) fn teeth(
             Some(z) if z > 0.0 && (z - z.round()).abs() > 1e-9 => {
                 cx.error_spanned_by(
                     ex,
-                    format!("a tooth count is a whole number; this one is {z} at the declared defaults"),
+                    format!(
+                        "a tooth count is a whole number; this one is {z} at the declared defaults"
+                    ),
                 );
                 ok = false;
             }

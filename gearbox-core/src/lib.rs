@@ -179,7 +179,7 @@ pub use linear::step_response::{StepResponse, matlab_step_grid, report_step, ste
 pub use linear::transfer_function::TransferFunction;
 
 // --- periodic steady states ---
-pub use periodic::mesh_response::{DteOptions, DtePoint, dte_sweep};
+pub use periodic::mesh_response::{DteOptions, DtePoint, dte_sweep, frozen_state};
 pub use periodic::{
     ContinuationPoint, Fourier, Harmonic, OrbitSamples, Period, PeriodicError, PeriodicOrbit,
     ShootingOptions, Stability, floquet_multipliers, monodromy, sample_orbit, shoot,

@@ -53,6 +53,7 @@ mod dte;
 mod equations;
 mod linearize;
 mod models;
+mod periodic;
 mod report;
 mod set;
 mod simulate;
@@ -90,6 +91,8 @@ pub enum Command {
     Sweep(sweep::Args),
     /// Campbell diagram: natural frequencies against a body's speed, shaft and mesh orders, critical speeds.
     Campbell(campbell::Args),
+    /// Periodic steady state by shooting: the orbit, its Floquet multipliers, an output's harmonics.
+    Periodic(periodic::Args),
     /// Dynamic transmission error of an excited mesh against its mean speed (periodic orbits, Floquet stability).
     Dte(dte::Args),
     /// Amplitude spectrum of a simulated output: peaks, orders of a body, a waterfall.
@@ -255,6 +258,7 @@ pub fn run<C: Catalog>(cli: Cli, catalog: &C) -> Result<(), CliError> {
         Command::Sweep(a) => sweep::run(a, catalog),
         Command::Campbell(a) => campbell::run(a, catalog),
         Command::Dte(a) => dte::run(a, catalog),
+        Command::Periodic(a) => periodic::run(a, catalog),
         Command::Spectrum(a) => spectrum::run(a, catalog),
         Command::Report(a) => report::run(a),
         Command::Bench(a) => bench::run(a),

@@ -23,17 +23,31 @@ use crate::ode::system::Plant;
 /// static deflection, which a free rotation with little drag would take many periods to
 /// settle to), by Newton on `f(x) = 0` with the phase's equation replaced by `φ = 0`; zero if
 /// that fails.
-fn frozen_guess<M: Model<N>, const N: usize>(
+pub fn frozen_guess<M: Model<N>, const N: usize>(
     model: &M,
     p: &[f64],
     u: &[f64],
     phase_state: usize,
 ) -> SVector<f64, N> {
+    frozen_state(model, p, u, &[phase_state])
+}
+
+/// The steady state of `model` at inputs `u` with the `frozen` states held at 0 (their
+/// equations replaced by `x_i = 0`), by damped Newton from rest; zero if that fails. With no
+/// state frozen, the equilibrium at `u` (a guess for the periodic orbit about it).
+pub fn frozen_state<M: Model<N>, const N: usize>(
+    model: &M,
+    p: &[f64],
+    u: &[f64],
+    frozen: &[usize],
+) -> SVector<f64, N> {
     let fj = |x: &SVector<f64, N>| {
         let (mut f, mut j) = crate::model::derivatives::jacobian_x(model, p, x, u);
-        f[phase_state] = x[phase_state];
-        for c in 0..N {
-            j[(phase_state, c)] = if c == phase_state { 1.0 } else { 0.0 };
+        for &s in frozen {
+            f[s] = x[s];
+            for c in 0..N {
+                j[(s, c)] = if c == s { 1.0 } else { 0.0 };
+            }
         }
         (f, j)
     };

@@ -245,21 +245,45 @@ fn integrate<S: OdeSystem<N>, const N: usize>(
 }
 
 /// The minimum-norm least-squares solution of `A Δ = b`: the SVD pseudo-inverse with
-/// singular values `≤ cutoff · σ_max` treated as zero.
+/// singular values `≤ cutoff · σ_max` treated as zero, after equilibrating the rows and the
+/// columns of `A` to unit 2-norm.
+///
+/// The states of a gear train mix units (speeds of hundreds of rad/s, mesh deflections of
+/// microns), so the columns of `Φ − I` differ by ten orders of magnitude and the cutoff,
+/// taken on the raw matrix, would drop a slow but regular direction (a free rotation with
+/// little drag) with the truly singular ones. Equilibrated, the cutoff judges directions,
+/// not units; the minimum norm is then that of the scaled unknowns.
 fn min_norm_step(
     a: &DMatrix<f64>,
     b: &DVector<f64>,
     cutoff: f64,
 ) -> Result<DVector<f64>, PeriodicError> {
     let n = a.nrows();
-    let svd = SVD::try_new(a.clone(), true, true, f64::EPSILON, 200 * n.max(1))
+    let inv = |v: f64| if v > 0.0 && v.is_finite() { 1.0 / v } else { 1.0 };
+    let dr: Vec<f64> = (0..n).map(|i| inv(a.row(i).norm())).collect();
+    let mut scaled = a.clone();
+    for i in 0..n {
+        for j in 0..a.ncols() {
+            scaled[(i, j)] *= dr[i];
+        }
+    }
+    let dc: Vec<f64> = (0..a.ncols()).map(|j| inv(scaled.column(j).norm())).collect();
+    for j in 0..a.ncols() {
+        for i in 0..n {
+            scaled[(i, j)] *= dc[j];
+        }
+    }
+    let bs = DVector::from_fn(n, |i, _| b[i] * dr[i]);
+    let svd = SVD::try_new(scaled, true, true, f64::EPSILON, 200 * n.max(1))
         .ok_or(PeriodicError::SvdFailed { n })?;
     let smax = svd.singular_values.max();
     if smax == 0.0 {
         return Ok(DVector::zeros(a.ncols()));
     }
-    svd.solve(b, cutoff * smax)
-        .map_err(|_| PeriodicError::SvdFailed { n })
+    let y = svd
+        .solve(&bs, cutoff * smax)
+        .map_err(|_| PeriodicError::SvdFailed { n })?;
+    Ok(DVector::from_fn(a.ncols(), |j, _| y[j] * dc[j]))
 }
 
 /// The shooting equations of one period condition.

@@ -22,6 +22,7 @@ mod properties;
 mod readme;
 mod report;
 mod robustness;
+mod rotating;
 mod simulate;
 mod spectrum;
 mod state_space;

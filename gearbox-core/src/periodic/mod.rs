@@ -64,7 +64,7 @@
 //! let orbit = shoot(&sys, period, 0.0, SVector::zeros(), &ShootingOptions::default()).unwrap();
 //! assert_eq!(orbit.stability, Stability::Stable);
 //! let samples = sample_orbit(&sys, &orbit, 64, &ShootingOptions::default()).unwrap();
-//! let a1 = harmonic(&samples.component(0), 1).unwrap().amplitude;
+//! let a1 = periodic::harmonics::harmonic(&samples.component(0), 1).unwrap().amplitude;
 //! let exact = f0 / ((k - m * w * w).powi(2) + (c * w).powi(2)).sqrt();
 //! assert!((a1 - exact).abs() < 1e-9);
 //! ```

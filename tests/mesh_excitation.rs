@@ -143,3 +143,68 @@ fn campbell_crossings_are_the_mode_frequency_times_sixty_over_the_order() {
     // Every operating point holds the sun at its speed.
     assert_eq!(c.points.len(), 31);
 }
+
+gearbox::gear_train! {
+    /// A pinion on a torque driving a gear through a mesh whose phase follows the pinion's
+    /// angle (`phase: angle`), with a stiffness law of the deflection: the phase is a state
+    /// with φ̇ = z·Ω_pinion and the excitation's power keeps the energy balance.
+    pub train angle_phase {
+        param j1 = 2.0e-3;
+        param j2 = 8.0e-3;
+        param r1 = 0.03;
+        param r2 = 0.06;
+        param z1 = 15.0;
+        param z2 = 30.0;
+        param k = 1.0e8;
+        param k3 = 1.0e19;
+        param c = 300.0;
+        param eps = 0.15;
+        param e1 = 2.0e-6;
+        param b = 0.2;
+        input t;
+        body pinion { inertia: j1 }
+        body gear { inertia: j2 }
+        mesh m: pinion(r1) -> gear(r2) {
+            teeth: z1 -> z2,
+            compliant {
+                stiffness: |d| k * d + k3 * d.powi(3), damping: c,
+                variation: |phi| 1.0 + eps * phi.cos() + 0.3 * eps * (2.0 * phi).sin(),
+                error: |phi| e1 * (phi.sin() + 0.2 * (3.0 * phi).cos()),
+            },
+        }
+        damper gear -> ground { damping: b }
+        torque t -> pinion;
+        output dte = deflection(m);
+    }
+}
+
+#[test]
+fn an_angle_phase_is_a_state_at_z_times_the_gear_speed_and_the_energy_balance_holds() {
+    use angle_phase::Compliant as A;
+    assert_eq!(A::STATES[3], "phase(m)");
+    let p = angle_phase::Params::default();
+    let v = p.values();
+    for x in [
+        [120.0, 59.0, 1.0e-6, 0.3],
+        [-40.0, -21.0, -3.0e-6, 11.0],
+    ] {
+        let f = A.rhs(&v, &x, &[3.0]);
+        assert!((f[3] - p.z1 * x[0]).abs() <= 1e-12 * f[3].abs());
+        // The hand force: v(φ)·s(δ + e) + c·(δ̇ + e'(φ)·φ̇).
+        let phi = x[3];
+        let vf = 1.0 + p.eps * phi.cos() + 0.3 * p.eps * (2.0 * phi).sin();
+        let e = p.e1 * (phi.sin() + 0.2 * (3.0 * phi).cos());
+        let de = p.e1 * (phi.cos() - 0.6 * (3.0 * phi).sin());
+        let de_ = x[2] + e;
+        let rate = p.r1 * x[0] - p.r2 * x[1];
+        let force = vf * (p.k * de_ + p.k3 * de_.powi(3)) + p.c * (rate + de * p.z1 * x[0]);
+        let want0 = (3.0 - p.r1 * force) / p.j1;
+        assert!((f[0] - want0).abs() <= 1e-10 * want0.abs(), "{} vs {want0}", f[0]);
+        let (res, scale) = energy_residual(&A, &v, &SVector::from(x), &[3.0]);
+        assert!(res.abs() <= 1e-10 * scale, "energy residual {res} (scale {scale})");
+    }
+    let m = A.meshes(&v);
+    assert_eq!(m.len(), 1);
+    assert_eq!(m[0].phase_state, Some(3));
+    assert_eq!(m[0].imposed_speed, None);
+}

@@ -184,10 +184,7 @@ fn an_angle_phase_is_a_state_at_z_times_the_gear_speed_and_the_energy_balance_ho
     assert_eq!(A::STATES[3], "phase(m)");
     let p = angle_phase::Params::default();
     let v = p.values();
-    for x in [
-        [120.0, 59.0, 1.0e-6, 0.3],
-        [-40.0, -21.0, -3.0e-6, 11.0],
-    ] {
+    for x in [[120.0, 59.0, 1.0e-6, 0.3], [-40.0, -21.0, -3.0e-6, 11.0]] {
         let f = A.rhs(&v, &x, &[3.0]);
         assert!((f[3] - p.z1 * x[0]).abs() <= 1e-12 * f[3].abs());
         // The hand force: v(φ)·s(δ + e) + c·(δ̇ + e'(φ)·φ̇).
@@ -199,9 +196,16 @@ fn an_angle_phase_is_a_state_at_z_times_the_gear_speed_and_the_energy_balance_ho
         let rate = p.r1 * x[0] - p.r2 * x[1];
         let force = vf * (p.k * de_ + p.k3 * de_.powi(3)) + p.c * (rate + de * p.z1 * x[0]);
         let want0 = (3.0 - p.r1 * force) / p.j1;
-        assert!((f[0] - want0).abs() <= 1e-10 * want0.abs(), "{} vs {want0}", f[0]);
+        assert!(
+            (f[0] - want0).abs() <= 1e-10 * want0.abs(),
+            "{} vs {want0}",
+            f[0]
+        );
         let (res, scale) = energy_residual(&A, &v, &SVector::from(x), &[3.0]);
-        assert!(res.abs() <= 1e-10 * scale, "energy residual {res} (scale {scale})");
+        assert!(
+            res.abs() <= 1e-10 * scale,
+            "energy residual {res} (scale {scale})"
+        );
     }
     let m = A.meshes(&v);
     assert_eq!(m.len(), 1);

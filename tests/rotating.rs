@@ -111,9 +111,29 @@ fn campbell_svg_and_usage_errors() {
     let text = std::fs::read_to_string(&svg).unwrap();
     roxmltree::Document::parse(&text).unwrap();
     assert!(text.contains("mesh(stage)"));
-    let e = fails(&["campbell", "planetary", "--speed-of", "sn", "--range", "1..2"], 2);
+    let e = fails(
+        &[
+            "campbell",
+            "planetary",
+            "--speed-of",
+            "sn",
+            "--range",
+            "1..2",
+        ],
+        2,
+    );
     assert!(e.contains("did you mean") && e.contains("sun"), "{e}");
-    let e = fails(&["campbell", "planetary", "--speed-of", "sun", "--range", "5..1"], 2);
+    let e = fails(
+        &[
+            "campbell",
+            "planetary",
+            "--speed-of",
+            "sun",
+            "--range",
+            "5..1",
+        ],
+        2,
+    );
     assert!(e.contains("A..B"), "{e}");
 }
 
@@ -167,8 +187,19 @@ fn dte_principal_instability_band_is_near_twice_the_mesh_mode() {
     let rpm = |w: f64| w / s.z_p * 60.0 / TAU;
     let range = format!("{}..{}", rpm(0.85 * lo), rpm(1.15 * hi));
     let v = json(&[
-        "dte", "spur_pair", "--mesh", "mesh", "--speeds", &range, "--points", "61", "--at",
-        "10", "--set", "e_te=0", "--json",
+        "dte",
+        "spur_pair",
+        "--mesh",
+        "mesh",
+        "--speeds",
+        &range,
+        "--points",
+        "61",
+        "--at",
+        "10",
+        "--set",
+        "e_te=0",
+        "--json",
     ]);
     let mut inside = 0;
     for p in v["points"].as_array().unwrap() {
@@ -180,7 +211,10 @@ fn dte_principal_instability_band_is_near_twice_the_mesh_mode() {
             assert!(unstable, "ω_m = {w} inside the band [{lo}, {hi}] is stable");
             inside += 1;
         } else if w < lo - m || w > hi + m {
-            assert!(!unstable, "ω_m = {w} outside the band [{lo}, {hi}] is unstable");
+            assert!(
+                !unstable,
+                "ω_m = {w} outside the band [{lo}, {hi}] is unstable"
+            );
         }
     }
     assert!(inside >= 5);
@@ -194,8 +228,19 @@ fn dte_resonance_sits_at_the_mesh_mode_and_the_chart_is_drawn() {
     let dir = temp_dir("dte");
     let svg = dir.join("d.svg");
     let v = json(&[
-        "dte", "spur_pair", "--mesh", "mesh", "--speeds", "3000..20000", "--points", "69",
-        "--at", "10", "--json", "--svg", path_str(&svg),
+        "dte",
+        "spur_pair",
+        "--mesh",
+        "mesh",
+        "--speeds",
+        "3000..20000",
+        "--points",
+        "69",
+        "--at",
+        "10",
+        "--json",
+        "--svg",
+        path_str(&svg),
     ]);
     let pts = v["points"].as_array().unwrap();
     let peak = pts
@@ -204,12 +249,40 @@ fn dte_resonance_sits_at_the_mesh_mode_and_the_chart_is_drawn() {
         .unwrap();
     let f_n = s.wn() / TAU;
     // The grid spacing is 250 rpm = 83 Hz of mesh frequency.
-    assert!((num(&peak["mesh_hz"]) - f_n).abs() < 90.0, "peak at {}", peak["mesh_hz"]);
+    assert!(
+        (num(&peak["mesh_hz"]) - f_n).abs() < 90.0,
+        "peak at {}",
+        peak["mesh_hz"]
+    );
     let text = std::fs::read_to_string(&svg).unwrap();
     roxmltree::Document::parse(&text).unwrap();
-    let e = fails(&["dte", "spur_pair", "--mesh", "mash", "--speeds", "1..2", "--at", "1"], 2);
+    let e = fails(
+        &[
+            "dte",
+            "spur_pair",
+            "--mesh",
+            "mash",
+            "--speeds",
+            "1..2",
+            "--at",
+            "1",
+        ],
+        2,
+    );
     assert!(e.contains("did you mean"), "{e}");
-    let e = fails(&["dte", "planetary", "--mesh", "stage", "--speeds", "1..2", "--at", "1"], 2);
+    let e = fails(
+        &[
+            "dte",
+            "planetary",
+            "--mesh",
+            "stage",
+            "--speeds",
+            "1..2",
+            "--at",
+            "1",
+        ],
+        2,
+    );
     assert!(e.contains("not excited"), "{e}");
 }
 
@@ -251,6 +324,9 @@ fn periodic_spur_pair_closes_one_mesh_period() {
     assert_eq!(v["condition"], "phase");
     // The Poincaré map has N − 1 = 3 multipliers.
     assert_eq!(v["multipliers"].as_array().unwrap().len(), 3);
-    let e = fails(&["periodic", "oscillator", "--input", "torque=sine(0, 1, 3)"], 2);
+    let e = fails(
+        &["periodic", "oscillator", "--input", "torque=sine(0, 1, 3)"],
+        2,
+    );
     assert!(e.contains("--period"), "{e}");
 }

@@ -160,17 +160,16 @@ impl VariantVisitor for Visit<'_> {
             .map_err(|e| CliError::Failed(format!("{} / {}: {e}", M::TRAIN, M::VARIANT)))?;
         let s = gearbox::sample_orbit(&plant, &orbit, a.samples, &opts)
             .map_err(|e| CliError::Failed(format!("{} / {}: {e}", M::TRAIN, M::VARIANT)))?;
-        let y: Vec<f64> = s
-            .t
-            .iter()
-            .zip(&s.x)
-            .map(|(t, x)| {
-                let (u, n) = plant.u(*t);
-                m.output_in(out, &pv, &x.data.0[0], &u[..n], &plant.mode)
-            })
-            .collect();
-        let f = fourier(&y, a.harmonics)
-            .map_err(|e| CliError::Failed(format!("harmonics: {e}")))?;
+        let y: Vec<f64> =
+            s.t.iter()
+                .zip(&s.x)
+                .map(|(t, x)| {
+                    let (u, n) = plant.u(*t);
+                    m.output_in(out, &pv, &x.data.0[0], &u[..n], &plant.mode)
+                })
+                .collect();
+        let f =
+            fourier(&y, a.harmonics).map_err(|e| CliError::Failed(format!("harmonics: {e}")))?;
         let (lo, hi) = extrema(&y).map_err(|e| CliError::Failed(format!("extrema: {e}")))?;
         for file in [&a.csv, &a.svg].into_iter().flatten() {
             check_writable("--csv/--svg", file)?;
@@ -201,7 +200,12 @@ impl VariantVisitor for Visit<'_> {
             let mut w = csv::Writer::from_writer(Vec::new());
             let err = |e: csv::Error| CliError::Failed(format!("cannot write CSV: {e}"));
             let mut head = vec!["t [s]".to_string()];
-            head.extend(M::STATES.iter().zip(M::STATE_UNITS).map(|(s, u)| format!("{s} [{u}]")));
+            head.extend(
+                M::STATES
+                    .iter()
+                    .zip(M::STATE_UNITS)
+                    .map(|(s, u)| format!("{s} [{u}]")),
+            );
             head.push(format!("{name} [{}]", M::OUTPUT_UNITS[out]));
             w.write_record(&head).map_err(err)?;
             for ((t, x), v) in s.t.iter().zip(&s.x).zip(&y) {
@@ -253,7 +257,11 @@ impl VariantVisitor for Visit<'_> {
             "{} / {}: periodic orbit ({}), period {:.9e} s ({:.6} Hz), {} Newton iterations, residual {:.2e}",
             M::TRAIN,
             M::VARIANT,
-            if phase.is_some() { "one mesh period" } else { "the inputs' period" },
+            if phase.is_some() {
+                "one mesh period"
+            } else {
+                "the inputs' period"
+            },
             orbit.period,
             1.0 / orbit.period,
             orbit.iterations,

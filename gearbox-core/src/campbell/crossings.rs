@@ -31,7 +31,7 @@ pub fn crossings(
 ) -> Vec<Crossing> {
     let mut out = Vec::new();
     for e in excitations {
-        if !(e.order > 0.0) {
+        if e.order.is_nan() || e.order <= 0.0 {
             continue;
         }
         for h in 1..=harmonics {

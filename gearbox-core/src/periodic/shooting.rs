@@ -259,7 +259,13 @@ fn min_norm_step(
     cutoff: f64,
 ) -> Result<DVector<f64>, PeriodicError> {
     let n = a.nrows();
-    let inv = |v: f64| if v > 0.0 && v.is_finite() { 1.0 / v } else { 1.0 };
+    let inv = |v: f64| {
+        if v > 0.0 && v.is_finite() {
+            1.0 / v
+        } else {
+            1.0
+        }
+    };
     let dr: Vec<f64> = (0..n).map(|i| inv(a.row(i).norm())).collect();
     let mut scaled = a.clone();
     for i in 0..n {
@@ -267,7 +273,9 @@ fn min_norm_step(
             scaled[(i, j)] *= dr[i];
         }
     }
-    let dc: Vec<f64> = (0..a.ncols()).map(|j| inv(scaled.column(j).norm())).collect();
+    let dc: Vec<f64> = (0..a.ncols())
+        .map(|j| inv(scaled.column(j).norm()))
+        .collect();
     for j in 0..a.ncols() {
         for i in 0..n {
             scaled[(i, j)] *= dc[j];

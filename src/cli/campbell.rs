@@ -76,15 +76,22 @@ fn kind(k: ExcitationKind) -> &'static str {
     }
 }
 
-/// The diagram as a line chart: undamped frequencies solid, damped ones dashed, the
-/// excitation lines thin up to 1.25 × the highest mode, crossings as dots.
+/// The diagram as a line chart: undamped frequencies solid, damped ones dashed in grey,
+/// each order in its colour (harmonic 1 solid, 2 and 3 dashed) up to 1.25 × the highest
+/// mode, crossings as dots. Frequencies spanning more than a factor 20 (a slow drive mode
+/// beside mesh modes) go on a logarithmic axis, from a third of the lowest mode.
 pub fn chart(c: &Campbell, title: &str, (lo, hi): (f64, f64), harmonics: usize) -> LineChart {
-    let top = c
-        .undamped_hz
-        .iter()
-        .chain(c.points.iter().flat_map(|p| p.damped_hz.iter()))
-        .fold(0.0f64, |a, &b| a.max(b))
-        * 1.25;
+    let all = || {
+        c.undamped_hz
+            .iter()
+            .chain(c.points.iter().flat_map(|p| p.damped_hz.iter()))
+            .copied()
+            .filter(|f| *f > 0.0)
+    };
+    let top = all().fold(0.0f64, f64::max) * 1.25;
+    let lowest = all().fold(f64::INFINITY, f64::min);
+    let log_y = lowest.is_finite() && top / lowest > 25.0;
+    let bottom = if log_y { lowest / 3.0 } else { 0.0 };
     let mut series = Vec::new();
     for (i, f) in c.undamped_hz.iter().enumerate() {
         series.push(
@@ -107,6 +114,7 @@ pub fn chart(c: &Campbell, title: &str, (lo, hi): (f64, f64), harmonics: usize) 
             .points
             .iter()
             .filter_map(|p| p.damped_hz.get(k).map(|f| (p.rpm, *f)))
+            .filter(|p| p.1 > bottom)
             .collect();
         if pts.len() >= 2 {
             series.push(
@@ -116,7 +124,7 @@ pub fn chart(c: &Campbell, title: &str, (lo, hi): (f64, f64), harmonics: usize) 
                     pts.iter().map(|p| p.1).collect(),
                 )
                 .dashed()
-                .colour(0),
+                .colour(7),
             );
         }
     }
@@ -127,38 +135,59 @@ pub fn chart(c: &Campbell, title: &str, (lo, hi): (f64, f64), harmonics: usize) 
             if slope * lo > top {
                 continue;
             }
+            // The line from where it enters the axis to where it leaves it, sampled so that it
+            // is straight on a linear axis and correct on a logarithmic one.
+            let start = lo.max(bottom / slope);
             let end = hi.min(top / slope);
+            if start >= end {
+                continue;
+            }
+            let n = if log_y { 48 } else { 2 };
+            let xs: Vec<f64> = (0..n)
+                .map(|i| start + (end - start) * i as f64 / (n - 1) as f64)
+                .collect();
+            let ys: Vec<f64> = xs.iter().map(|x| slope * x).collect();
             let label = if h == 1 {
                 format!("{} ×{:.4}", e.name, e.order)
             } else {
                 String::new()
             };
-            let mut s =
-                Series::new(label, vec![lo, end], vec![slope * lo, slope * end]).colour(colour);
+            let mut s = Series::new(label, xs, ys).colour(colour);
             if h > 1 {
                 s = s.dashed();
             }
             series.push(s);
         }
         colour += 1;
+        if colour == 7 {
+            colour += 1;
+        }
     }
-    let markers = c
+    let mut markers: Vec<Marker> = Vec::new();
+    for x in c
         .crossings
         .iter()
-        .filter(|x| x.mode_hz <= top)
-        .map(|x| Marker {
-            x: x.speed_rpm,
-            y: x.mode_hz,
-            label: String::new(),
-        })
-        .collect();
+        .filter(|x| x.mode_hz <= top && x.mode_hz > bottom)
+    {
+        let dup = markers.iter().any(|m| {
+            (m.x - x.speed_rpm).abs() <= 1e-9 * x.speed_rpm
+                && (m.y - x.mode_hz).abs() <= 1e-9 * x.mode_hz
+        });
+        if !dup {
+            markers.push(Marker {
+                x: x.speed_rpm,
+                y: x.mode_hz,
+                label: String::new(),
+            });
+        }
+    }
     LineChart {
-        title: title.to_string(),
+        title: format!("{title} (harmonics 2, 3 of each order dashed)"),
         x_label: "Speed (rpm)".into(),
         y_label: "Frequency (Hz)".into(),
         series,
         log_x: false,
-        log_y: false,
+        log_y,
         markers,
     }
 }

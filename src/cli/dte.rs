@@ -228,22 +228,29 @@ impl VariantVisitor for Visit<'_> {
                     .colour(2)
                     .dashed(),
             ];
-            let mut markers: Vec<Marker> = Vec::new();
+            let mut series = series;
+            // Each unstable band as a bracket over the curves: its edges and a bar across,
+            // at a third of the largest peak-to-peak, in the legend.
+            let high = good
+                .iter()
+                .map(|(_, p)| p.peak_to_peak * 1e6)
+                .fold(0.0f64, f64::max)
+                / 3.0;
             for (i, (from, to)) in bands.iter().enumerate() {
-                let at = good
-                    .iter()
-                    .find(|(_, p)| p.mesh_hz >= *from)
-                    .map_or(0.0, |(_, p)| p.peak_to_peak * 1e6);
-                markers.push(Marker {
-                    x: 0.5 * (from + to),
-                    y: at,
-                    label: if i == 0 {
-                        format!("unstable {from:.0}–{to:.0} Hz")
-                    } else {
-                        format!("unstable {from:.0}–{to:.0}")
-                    },
-                });
+                series.push(
+                    Series::new(
+                        if i == 0 {
+                            format!("unstable (Floquet): {from:.0}–{to:.0} Hz")
+                        } else {
+                            String::new()
+                        },
+                        vec![*from, *from, *to, *to],
+                        vec![0.0, high, high, 0.0],
+                    )
+                    .colour(3),
+                );
             }
+            let mut markers: Vec<Marker> = Vec::new();
             if let Some((_, p)) = good.iter().find(|(_, p)| separation(p)) {
                 markers.push(Marker {
                     x: p.mesh_hz,

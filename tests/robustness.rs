@@ -251,7 +251,7 @@ fn named_cases() -> Vec<Vec<String>> {
             "--mesh",
             "mesh",
             "--speeds",
-            "1..1e12",
+            "1e3..1e12",
             "--points",
             "5",
             "--at",

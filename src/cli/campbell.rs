@@ -198,25 +198,9 @@ impl VariantVisitor for Visit<'_> {
     type Output = Result<(), CliError>;
     fn visit<M: Model<N>, const N: usize>(self, m: M) -> Self::Output {
         let a = self.0;
-        let (lo, hi) = common::range("--range", &a.range)?;
-        if lo <= 0.0 {
-            return Err(CliError::Usage(format!(
-                "--range {}: speeds must be positive (rpm)",
-                a.range
-            )));
-        }
-        if !(2..=10_000).contains(&a.points) {
-            return Err(CliError::Usage(format!(
-                "--points {}: give 2 to 10000 operating points",
-                a.points
-            )));
-        }
-        if !(1..=20).contains(&a.harmonics) {
-            return Err(CliError::Usage(format!(
-                "--harmonics {}: give 1 to 20",
-                a.harmonics
-            )));
-        }
+        let (lo, hi) = common::rpm_range("--range", &a.range)?;
+        common::bounded("--points", a.points, (2, 10_000), "operating points")?;
+        common::bounded("--harmonics", a.harmonics, (1, 20), "harmonics")?;
         let p = common::params::<M, N>(&a.model)?;
         let pv = p.values();
         let q = m.quantities(&pv);

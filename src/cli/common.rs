@@ -288,3 +288,30 @@ pub fn input_index<M: Model<N>, const N: usize>(
         }),
     }
 }
+
+/// A speed range `A..B` in rpm (see [`range`]) with `A > 0`.
+pub fn rpm_range(flag: &str, s: &str) -> Result<(f64, f64), CliError> {
+    let (lo, hi) = range(flag, s)?;
+    if lo <= 0.0 {
+        return Err(CliError::Usage(format!(
+            "{flag} {s}: speeds must be positive (rpm)"
+        )));
+    }
+    Ok((lo, hi))
+}
+
+/// A count flag within `lo ..= hi`, else a usage error naming what it counts.
+pub fn bounded(
+    flag: &str,
+    v: usize,
+    (lo, hi): (usize, usize),
+    what: &str,
+) -> Result<usize, CliError> {
+    if (lo..=hi).contains(&v) {
+        Ok(v)
+    } else {
+        Err(CliError::Usage(format!(
+            "{flag} {v}: give {lo} to {hi} {what}"
+        )))
+    }
+}

@@ -65,14 +65,6 @@ pub struct Args {
     pub json: bool,
 }
 
-fn verdict(s: Stability) -> &'static str {
-    match s {
-        Stability::Stable => "stable",
-        Stability::Unstable => "unstable",
-        Stability::Marginal => "marginal",
-    }
-}
-
 /// Runs of consecutive unstable points as mesh-frequency bands (Hz).
 fn bands(points: &[(f64, DtePoint)]) -> Vec<(f64, f64)> {
     let mut out: Vec<(f64, f64)> = Vec::new();
@@ -97,25 +89,9 @@ impl VariantVisitor for Visit<'_> {
     type Output = Result<(), CliError>;
     fn visit<M: Model<N>, const N: usize>(self, m: M) -> Self::Output {
         let a = self.0;
-        let (lo, hi) = common::range("--speeds", &a.speeds)?;
-        if lo <= 0.0 {
-            return Err(CliError::Usage(format!(
-                "--speeds {}: mean speeds must be positive (rpm)",
-                a.speeds
-            )));
-        }
-        if !(2..=10_000).contains(&a.points) {
-            return Err(CliError::Usage(format!(
-                "--points {}: give 2 to 10000 speeds",
-                a.points
-            )));
-        }
-        if !(16..=65_536).contains(&a.samples) {
-            return Err(CliError::Usage(format!(
-                "--samples {}: give 16 to 65536 samples per period",
-                a.samples
-            )));
-        }
+        let (lo, hi) = common::rpm_range("--speeds", &a.speeds)?;
+        common::bounded("--points", a.points, (2, 10_000), "speeds")?;
+        common::bounded("--samples", a.samples, (16, 65_536), "samples per period")?;
         let p = common::params::<M, N>(&a.model)?;
         let pv = p.values();
         let meshes = m.meshes(&pv);
@@ -299,7 +275,7 @@ impl VariantVisitor for Visit<'_> {
                     p.amplitude.to_string(),
                     p.peak_to_peak.to_string(),
                     p.max_multiplier.to_string(),
-                    verdict(p.stability).to_string(),
+                    p.stability.as_str().to_string(),
                     p.min_force.map_or(String::new(), |f| f.to_string()),
                 ])
                 .map_err(err)?;
@@ -321,7 +297,7 @@ impl VariantVisitor for Visit<'_> {
                     "rpm": n, "speed": p.speed, "mesh_hz": p.mesh_hz, "mean": p.mean,
                     "amplitude": p.amplitude, "harmonics": p.harmonics,
                     "peak_to_peak": p.peak_to_peak, "max_multiplier": p.max_multiplier,
-                    "stability": verdict(p.stability),
+                    "stability": p.stability.as_str(),
                     "stable": p.stability != Stability::Unstable,
                     "min_force": p.min_force, "separation": separation(p),
                     "iterations": p.iterations,

@@ -64,14 +64,6 @@ pub struct Args {
     pub json: bool,
 }
 
-fn verdict(s: Stability) -> &'static str {
-    match s {
-        Stability::Stable => "stable",
-        Stability::Unstable => "unstable",
-        Stability::Marginal => "marginal",
-    }
-}
-
 struct Visit<'a>(&'a Args);
 
 impl VariantVisitor for Visit<'_> {
@@ -85,12 +77,7 @@ impl VariantVisitor for Visit<'_> {
                 M::VARIANT
             )));
         }
-        if !(16..=65_536).contains(&a.samples) {
-            return Err(CliError::Usage(format!(
-                "--samples {}: give 16 to 65536 samples per period",
-                a.samples
-            )));
-        }
+        common::bounded("--samples", a.samples, (16, 65_536), "samples per period")?;
         if !(1..=64).contains(&a.harmonics) || 2 * a.harmonics >= a.samples {
             return Err(CliError::Usage(format!(
                 "--harmonics {}: give 1 to 64, below half the samples",
@@ -182,7 +169,7 @@ impl VariantVisitor for Visit<'_> {
                     M::TRAIN,
                     M::VARIANT,
                     orbit.period,
-                    verdict(orbit.stability)
+                    orbit.stability.as_str()
                 ),
                 x_label: "Time in the period (s)".into(),
                 y_label: format!("{name} ({})", M::OUTPUT_UNITS[out]),
@@ -237,7 +224,7 @@ impl VariantVisitor for Visit<'_> {
                     "re": z.re, "im": z.im, "abs": z.norm(),
                 })).collect::<Vec<_>>(),
                 "spectral_radius": orbit.spectral_radius(),
-                "stability": verdict(orbit.stability),
+                "stability": orbit.stability.as_str(),
                 "stable": orbit.stability == Stability::Stable,
                 "iterations": orbit.iterations,
                 "residual": orbit.residual,
@@ -270,7 +257,7 @@ impl VariantVisitor for Visit<'_> {
         outln!(
             "  Floquet multipliers (largest |μ| = {:.9}): {}",
             orbit.spectral_radius(),
-            verdict(orbit.stability)
+            orbit.stability.as_str()
         );
         for z in &orbit.multipliers {
             outln!("    {:>+.6e} {:>+.6e}i   |μ| = {:.9}", z.re, z.im, z.norm());

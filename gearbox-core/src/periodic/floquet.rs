@@ -45,6 +45,17 @@ pub enum Stability {
     Marginal,
 }
 
+impl Stability {
+    /// `"stable"`, `"unstable"` or `"marginal"` (the JSON and table spelling).
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Stability::Stable => "stable",
+            Stability::Unstable => "unstable",
+            Stability::Marginal => "marginal",
+        }
+    }
+}
+
 /// The eigenvalues of the monodromy matrix, sorted by modulus, largest first (a conjugate
 /// pair with the positive imaginary part first).
 ///

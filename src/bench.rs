@@ -124,6 +124,50 @@ pub fn workloads() -> Vec<Workload> {
             }),
         });
     }
+    {
+        // The spur pair's periodic orbit at 1500 rpm (one mesh period, 500 Hz) and its DTE
+        // over 31 speeds, 1000–30000 rpm, continued from speed to speed.
+        let sp = gearbox_models::spur_pair::Params::default().values();
+        let mesh = gearbox_models::spur_pair::Compliant;
+        let opts = gearbox_core::DteOptions::default();
+        let omega = <gearbox_models::spur_pair::Params as ParamSet>::INFO
+            .iter()
+            .position(|i| i.name == "omega")
+            .unwrap_or(0);
+        let force = mesh.output_index("mesh_force");
+        {
+            let (sp, opts) = (sp.clone(), opts.clone());
+            v.push(Workload {
+                name: "periodic_spur_pair",
+                what: "one shooting solve of the spur pair's orbit (4 states, the mesh phase cyclic), from its frozen-phase guess",
+                run: Box::new(move || {
+                    let plant = Plant::new(mesh, sp.clone(), vec![10.0]);
+                    let guess = gearbox_core::frozen_state(&mesh, &sp, &[10.0], &[3]);
+                    let period = gearbox_core::Period::Cyclic {
+                        state: 3,
+                        advance: std::f64::consts::TAU,
+                        guess: 2e-3,
+                    };
+                    gearbox_core::shoot(&plant, period, 0.0, guess, &opts.shooting)
+                        .map_or(f64::NAN, |o| o.x0[2])
+                }),
+            });
+        }
+        v.push(Workload {
+            name: "dte_spur_pair_31",
+            what: "the spur pair's DTE curve: 31 mean speeds, 1000-30000 rpm, orbits, Floquet multipliers and 256-sample harmonics",
+            run: Box::new(move || {
+                let speeds: Vec<f64> = (0..31)
+                    .map(|i| (1000.0 + 29000.0 * i as f64 / 30.0) * std::f64::consts::TAU / 60.0)
+                    .collect();
+                let row = [(2usize, 1.0)];
+                gearbox_core::dte_sweep(&mesh, &sp, &[10.0], 20.0, 3, omega, &row, force, &speeds, &opts)
+                    .iter()
+                    .filter_map(|(_, r)| r.as_ref().ok().map(|p| p.amplitude))
+                    .sum()
+            }),
+        });
+    }
     v.push(Workload {
         name: "report_figures",
         what: "the report computation with its figures and report.md rendered in memory",

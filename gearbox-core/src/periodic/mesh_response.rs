@@ -15,7 +15,7 @@ use nalgebra::SVector;
 use super::continuation::ContinuationPoint;
 use super::harmonics::{fourier, peak_to_peak};
 use super::shooting::{sample_orbit, shoot};
-use super::{Period, ShootingOptions, Stability};
+use super::{Period, PeriodicError, ShootingOptions, Stability};
 use crate::model::{Model, SwitchMode};
 use crate::ode::system::Plant;
 
@@ -61,6 +61,11 @@ pub fn frozen_state<M: Model<N>, const N: usize>(
 pub struct DteOptions {
     /// Samples per mesh period for the harmonics and extrema. Default 256.
     pub samples: usize,
+    /// The most cycles of the fastest undamped mode one mesh period may span (the
+    /// variational equations are integrated explicitly, about a hundred steps per cycle at
+    /// the default tolerances): a slower speed is reported as failed at once, naming the
+    /// ratio, instead of running into the integrator's step cap. Default 500.
+    pub max_cycles: f64,
     /// The shooting solver's options. Default [`ShootingOptions::default`] with the
     /// integration at `rtol` 1e-12, `atol` 1e-15 and the Newton tolerance `tol` 1e-8: the
     /// residual is dominated by the speeds (hundreds of rad/s) while the DTE is of microns,
@@ -73,6 +78,7 @@ impl Default for DteOptions {
     fn default() -> Self {
         DteOptions {
             samples: 256,
+            max_cycles: 500.0,
             shooting: ShootingOptions {
                 rtol: 1e-12,
                 atol: 1e-15,
@@ -143,11 +149,31 @@ pub fn dte_sweep<M: Model<N>, const N: usize>(
     };
     // Continuation by hand: the period of an imposed phase is known exactly, so only the
     // state is carried from the previous speed (the last good orbit's).
+    let fastest = crate::linear::modal::undamped_modes(
+        &model.structure(p),
+        crate::linear::modal::Normalization::MaxAbs,
+    )
+    .ok()
+    .and_then(|m| m.modes.iter().map(|m| m.hz).reduce(f64::max))
+    .unwrap_or(0.0);
     let mut last: Option<SVector<f64, N>> = None;
     let points: Vec<ContinuationPoint<N>> = speeds
         .iter()
         .map(|&w| {
             let (plant, period) = build(w);
+            let t = std::f64::consts::TAU / (teeth * w);
+            if t * fastest > opts.max_cycles {
+                return ContinuationPoint {
+                    value: w,
+                    result: Err(PeriodicError::InvalidInput {
+                        what: format!(
+                            "one mesh period ({t:.4e} s) spans {:.0} cycles of the fastest mode ({fastest:.1} Hz), more than the {} the shooting integrates: sweep higher speeds",
+                            t * fastest,
+                            opts.max_cycles
+                        ),
+                    }),
+                };
+            }
             let guess = last.unwrap_or_else(|| frozen_guess(model, &plant.p, u, phase_state));
             let mut result = shoot(&plant, period, 0.0, guess, &opts.shooting);
             if result.is_err() && last.is_some() {

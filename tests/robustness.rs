@@ -273,7 +273,7 @@ fn named_cases() -> Vec<Vec<String>> {
             "--mesh",
             "mesh",
             "--speeds",
-            "100..200",
+            "20000..30000",
             "--at",
             "1",
             "--set",

@@ -212,3 +212,43 @@ fn an_angle_phase_is_a_state_at_z_times_the_gear_speed_and_the_energy_balance_ho
     assert_eq!(m[0].phase_state, Some(3));
     assert_eq!(m[0].imposed_speed, None);
 }
+
+#[test]
+fn spur_pair_explicit_and_stiff_solvers_agree_at_tight_tolerances() {
+    // A step of 10 N·m from rest over 20 mesh-mode periods (5 ms): dopri5 and the stiff
+    // Rodas4, both at rtol 1e-10 and atol 1e-15 (the deflection is of microns), agree to
+    // 1e-6 of each state's peak (the global error a few hundred local tolerances at most).
+    use gearbox::{Dopri5Options, Plant, RodasOptions, dopri5, rodas};
+    let p = spur_pair::Params::default().values();
+    let plant = Plant::new(spur_pair::Compliant, p, vec![10.0]);
+    let x0 = SVector::zeros();
+    let d = dopri5(
+        &plant,
+        0.0,
+        5e-3,
+        x0,
+        &Dopri5Options::with_tolerances(1e-10, 1e-15),
+    )
+    .unwrap();
+    let r = rodas(
+        &plant,
+        0.0,
+        5e-3,
+        x0,
+        &RodasOptions::with_tolerances(1e-10, 1e-15),
+    )
+    .unwrap();
+    let (dd, rd) = (d.dense.unwrap(), r.dense.unwrap());
+    for i in 0..4 {
+        let peak = d.x.iter().map(|x| x[i].abs()).fold(0.0, f64::max);
+        for k in 1..=10 {
+            let t = 5e-3 * k as f64 / 10.0;
+            let (a, b) = (dd.eval(t).unwrap()[i], rd.eval(t).unwrap()[i]);
+            assert!(
+                (a - b).abs() <= 1e-6 * peak,
+                "{} at t = {t}: dopri5 {a:e} vs rodas {b:e} (peak {peak:e})",
+                spur_pair::Compliant::STATES[i]
+            );
+        }
+    }
+}

@@ -175,6 +175,9 @@ pub use linear::modal::{
 };
 pub use linear::parameter_sweep::{SweepError, SweepPoint, parameter_sweep, sweep_values};
 pub use linear::polynomial::Polynomial;
+pub use linear::sensitivity::{
+    ModalSensitivity, ModeSensitivity, SensitivityOptions, modal_sensitivity,
+};
 pub use linear::step_response::{StepResponse, matlab_step_grid, report_step, step_response, zoh};
 pub use linear::transfer_function::TransferFunction;
 

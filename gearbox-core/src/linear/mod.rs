@@ -9,6 +9,8 @@
 //! * [`parameter_sweep`]: equilibria and modes over a parameter, by continuation;
 //! * [`damp`]: natural frequency and damping ratio of poles, the dominant pole;
 //! * [`modal`]: undamped modes from the structure, damped modes from the poles;
+//! * [`sensitivity`]: exact sensitivities of the equilibrium and the damped modes to the
+//!   parameters;
 //! * [`step_response`]: step responses of the linear model, exact at the samples.
 
 pub mod bode;
@@ -19,6 +21,7 @@ pub mod linearize_mode;
 pub mod modal;
 pub mod parameter_sweep;
 pub mod polynomial;
+pub mod sensitivity;
 pub mod step_response;
 #[cfg(test)]
 pub(crate) mod test_models;

@@ -23,6 +23,7 @@ mod readme;
 mod report;
 mod robustness;
 mod rotating;
+mod sensitivity;
 mod simulate;
 mod spectrum;
 mod state_space;

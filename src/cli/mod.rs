@@ -55,6 +55,7 @@ mod linearize;
 mod models;
 mod periodic;
 mod report;
+mod sensitivity;
 mod set;
 mod simulate;
 mod spectrum;
@@ -85,6 +86,8 @@ pub enum Command {
     Simulate(simulate::Args),
     /// Linearise at an equilibrium: A B C D, transfer function, poles, zeros, modes.
     Linearize(linearize::Args),
+    /// Exact sensitivities of the equilibrium and of the modes (ωn, ζ) to every parameter.
+    Sensitivity(sensitivity::Args),
     /// Frequency response of a channel at an operating point.
     Bode(bode::Args),
     /// Sweep a parameter: equilibrium, natural frequencies and damping at each value.
@@ -254,6 +257,7 @@ pub fn run<C: Catalog>(cli: Cli, catalog: &C) -> Result<(), CliError> {
         Command::Equations(a) => equations::run(a, catalog),
         Command::Simulate(a) => simulate::run(a, catalog),
         Command::Linearize(a) => linearize::run(a, catalog),
+        Command::Sensitivity(a) => sensitivity::run(a, catalog),
         Command::Bode(a) => bode::run(a, catalog),
         Command::Sweep(a) => sweep::run(a, catalog),
         Command::Campbell(a) => campbell::run(a, catalog),

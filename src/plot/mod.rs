@@ -15,6 +15,7 @@
 //!   shared logarithmic frequency axis in rad/s, resonance peaks marked (the report's
 //!   Figure 6).
 //! * [`mode_shapes_chart`]: mode shapes as polylines over the model's coordinates.
+//! * [`bar_chart`]: signed values as horizontal bars (hand-written SVG, no plotters).
 //! * [`waterfall_chart`]: short-time spectra stacked over time (a run-up's waterfall), with
 //!   order lines over them.
 //!
@@ -68,6 +69,7 @@
 //! This file only declares the modules and re-exports the public items.
 
 mod axis;
+mod bars;
 mod bode;
 mod check;
 mod error;
@@ -79,6 +81,7 @@ mod spec;
 mod text;
 mod waterfall;
 
+pub use bars::{BAR_CHART_SIZE, bar_chart};
 pub use bode::{BODE_CHART_SIZE, BodeCurve, bode_chart, bode_chart_multi};
 pub use error::PlotError;
 pub use line::{LINE_CHART_SIZE, LineChart, Marker, Series, SeriesStyle, line_chart};

@@ -21,7 +21,8 @@
 //! ```
 //!
 //! **Repeated eigenvalues.** Where two eigenvalues nearly coincide (relative gap below
-//! [`SensitivityOptions::repeated_gap`]) the eigenvalue is not differentiable in general and
+//! [`SensitivityOptions::repeated_gap`], or an eigenvalue condition number above
+//! [`SensitivityOptions::max_condition`]) the eigenvalue is not differentiable in general and
 //! `wᴴ v` is near zero: such a mode is flagged [`ModeSensitivity::repeated`] and its
 //! derivatives are NaN rather than a meaningless number. A complex pair whose imaginary part
 //! is that small (near the double real pole of critical damping) is flagged too.
@@ -49,6 +50,11 @@ pub struct SensitivityOptions<const N: usize> {
     /// Two eigenvalues `λ, μ` count as repeated when `|λ − μ| ≤ repeated_gap · max(|λ|,
     /// |μ|)`. Default `1e-8`.
     pub repeated_gap: f64,
+    /// A mode also counts as repeated when the condition number `‖w‖‖v‖/|wᴴv|` of its
+    /// eigenvalue exceeds this: a defective double eigenvalue (critical damping) is split
+    /// by rounding into two at a relative gap of order `√eps ≈ 1.5e-8`, which the gap test
+    /// alone may miss, but their `wᴴv` is of that order too. Default `1e6`.
+    pub max_condition: f64,
 }
 
 impl<const N: usize> Default for SensitivityOptions<N> {
@@ -56,6 +62,7 @@ impl<const N: usize> Default for SensitivityOptions<N> {
         Self {
             equilibrium: EquilibriumOptions::default(),
             repeated_gap: 1e-8,
+            max_condition: 1e6,
         }
     }
 }
@@ -128,6 +135,13 @@ pub fn modal_sensitivity<M: Model<N>, const N: usize>(
             reason: format!("must be finite and ≥ 0, got {}", opts.repeated_gap),
         });
     }
+    if !(opts.max_condition >= 1.0) {
+        return Err(AnalysisError::InvalidArgument {
+            name: "max_condition",
+            context: CTX,
+            reason: format!("must be ≥ 1, got {}", opts.max_condition),
+        });
+    }
     let eq = equilibrium(model, params, u, &opts.equilibrium)?;
     let p = params.values();
     let names: Vec<&'static str> = M::Params::INFO.iter().map(|i| i.name).collect();
@@ -147,7 +161,8 @@ pub fn modal_sensitivity<M: Model<N>, const N: usize>(
         let fp = sensitivity(model, params, name, &eq.x, u)?;
         let rhs = DVector::from_iterator(N, fp.iter().map(|v| -v));
         let d = lu.solve(&rhs).ok_or(singular.clone())?;
-        dx.push((*name, d.iter().copied().collect::<Vec<f64>>()));
+        // `+ 0.0` turns the `−0` of `−A⁻¹·0` into `0`.
+        dx.push((*name, d.iter().map(|v| v + 0.0).collect::<Vec<f64>>()));
     }
     let da: Vec<DMatrix<f64>> = dx
         .iter()
@@ -155,19 +170,7 @@ pub fn modal_sensitivity<M: Model<N>, const N: usize>(
         .map(|(j, (_, d))| total_derivative_of_a(model, &p, eq.x.as_slice(), u, j, d))
         .collect();
 
-    let poles = eigenvalues(&a, "A", CTX)?;
-    let mut modes: Vec<ModeSensitivity> = poles
-        .iter()
-        .enumerate()
-        .filter(|(_, l)| l.im >= 0.0)
-        .map(|(i, &l)| {
-            let repeated = poles.iter().enumerate().any(|(k, &m)| {
-                k != i && (l - m).norm() <= opts.repeated_gap * l.norm().max(m.norm())
-            });
-            mode_sensitivity(&a, l, &da, &p, repeated)
-        })
-        .collect();
-    modes.sort_by(|x, y| x.wn.total_cmp(&y.wn));
+    let modes = modes_of(&a, &da, &p, opts.repeated_gap, opts.max_condition)?;
     Ok(ModalSensitivity {
         params: names,
         values: p,
@@ -175,6 +178,31 @@ pub fn modal_sensitivity<M: Model<N>, const N: usize>(
         dx,
         modes,
     })
+}
+
+/// The damped modes of `a` with their sensitivities, given `dA/dp_j`, in increasing `ω_n`.
+fn modes_of(
+    a: &DMatrix<f64>,
+    da: &[DMatrix<f64>],
+    p: &[f64],
+    gap: f64,
+    max_condition: f64,
+) -> Result<Vec<ModeSensitivity>, AnalysisError> {
+    let poles = eigenvalues(a, "A", CTX)?;
+    let mut modes: Vec<ModeSensitivity> = poles
+        .iter()
+        .enumerate()
+        .filter(|(_, l)| l.im >= 0.0)
+        .map(|(i, &l)| {
+            let repeated = poles
+                .iter()
+                .enumerate()
+                .any(|(k, &m)| k != i && (l - m).norm() <= gap * l.norm().max(m.norm()));
+            mode_sensitivity(a, l, da, p, repeated, max_condition)
+        })
+        .collect();
+    modes.sort_by(|x, y| x.wn.total_cmp(&y.wn));
+    Ok(modes)
 }
 
 /// `dA/dp_j`: column `k` is `∂²f/∂x_k ∂(δx, e_j)` at the point, one `HyperDual64` pass per
@@ -213,11 +241,16 @@ fn mode_sensitivity(
     da: &[DMatrix<f64>],
     p: &[f64],
     repeated: bool,
+    max_condition: f64,
 ) -> ModeSensitivity {
     let wn = l.norm();
     let zeta = if wn > 0.0 { -l.re / wn } else { f64::NAN };
     let nan = |n: usize| vec![f64::NAN; n];
     let np = da.len();
+    let (v, w) = eigenvectors(a, l);
+    let wv = w.dotc(&v);
+    // v and w are unit vectors (singular vectors).
+    let repeated = repeated || !(wv.norm() * max_condition > 1.0);
     if repeated || wn == 0.0 {
         return ModeSensitivity {
             pole: l,
@@ -230,8 +263,6 @@ fn mode_sensitivity(
             repeated,
         };
     }
-    let (v, w) = eigenvectors(a, l);
-    let wv = w.dotc(&v);
     let mut dpole = Vec::with_capacity(np);
     let (mut dwn, mut dzeta, mut elasticity) = (
         Vec::with_capacity(np),
@@ -250,7 +281,12 @@ fn mode_sensitivity(
         let dw = (l.conj() * dl).re / wn;
         dpole.push(dl);
         dwn.push(dw);
-        dzeta.push(-(dl.re * wn - l.re * dw) / (wn * wn));
+        // A real pole keeps `ζ = ±1`: its derivative is an exact zero.
+        dzeta.push(if l.im == 0.0 {
+            0.0
+        } else {
+            -(dl.re * wn - l.re * dw) / (wn * wn)
+        });
         elasticity.push(pj / wn * dw);
     }
     ModeSensitivity {
@@ -407,5 +443,47 @@ mod tests {
                 assert!(best < 1e-7, "{errs:?}");
             }
         }
+    }
+
+    /// Two identical uncoupled oscillators (an exactly repeated pair) and a critically
+    /// damped one (a defective double real pole) are flagged, with NaN derivatives; a
+    /// distinct pair next to them is not.
+    #[test]
+    fn repeated_eigenvalues_are_flagged() {
+        let osc = |k: f64, c: f64| [[0.0, 1.0], [-k, -c]];
+        let block = |blocks: &[[[f64; 2]; 2]]| {
+            let n = 2 * blocks.len();
+            let mut a = DMatrix::zeros(n, n);
+            for (b, m) in blocks.iter().enumerate() {
+                for i in 0..2 {
+                    for j in 0..2 {
+                        a[(2 * b + i, 2 * b + j)] = m[i][j];
+                    }
+                }
+            }
+            a
+        };
+        let a = block(&[osc(4.0, 0.4), osc(4.0, 0.4), osc(9.0, 0.3)]);
+        let da = vec![DMatrix::identity(6, 6)];
+        let modes = modes_of(&a, &da, &[1.0], 1e-8, 1e6).unwrap();
+        let flags: Vec<bool> = modes.iter().map(|m| m.repeated).collect();
+        assert_eq!(flags, [true, true, false], "{modes:?}");
+        assert!(modes[0].dwn[0].is_nan() && modes[0].dzeta[0].is_nan());
+        // ∂λ/∂p for dA = I is exactly 1 for a simple eigenvalue.
+        assert!((modes[2].dpole[0] - Complex::new(1.0, 0.0)).norm() < 1e-12);
+        let a = block(&[osc(1.0, 2.0), osc(9.0, 0.3)]);
+        let da = vec![DMatrix::identity(4, 4)];
+        let modes = modes_of(&a, &da, &[1.0], 1e-8, 1e6).unwrap();
+        assert!(
+            modes.iter().filter(|m| m.wn < 2.0).all(|m| m.repeated),
+            "{modes:?}"
+        );
+        assert!(!modes.last().unwrap().repeated);
+        // By its condition number alone (no gap test).
+        let modes = modes_of(&a, &da, &[1.0], 0.0, 1e6).unwrap();
+        assert!(
+            modes.iter().filter(|m| m.wn < 2.0).all(|m| m.repeated),
+            "{modes:?}"
+        );
     }
 }

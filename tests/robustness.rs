@@ -117,6 +117,7 @@ fn arguments(rng: &mut Rng) -> Vec<String> {
             "equations",
             "simulate",
             "linearize",
+            "sensitivity",
             "bode",
             "sweep",
             "report",
@@ -129,7 +130,7 @@ fn arguments(rng: &mut Rng) -> Vec<String> {
     a.push(cmd.to_string());
     if matches!(
         cmd,
-        "equations" | "simulate" | "linearize" | "bode" | "sweep"
+        "equations" | "simulate" | "linearize" | "sensitivity" | "bode" | "sweep"
     ) {
         a.push(pick(rng, MODELS).to_string());
     }

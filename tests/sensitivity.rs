@@ -110,7 +110,7 @@ fn resolved(name: &str, value: f64, mode: usize) -> (f64, f64) {
     .unwrap();
     let (_, a) = jacobian_x(&tiltrotor::Rigid, &p.values(), &eq.x, &[1.0]);
     let a = gearbox::nalgebra::DMatrix::from_column_slice(3, 3, a.as_slice());
-    let m = damped_modes(&eigenvalues(&a, "A", "test").unwrap())[mode].clone();
+    let m = damped_modes(&eigenvalues(&a, "A", "test").unwrap())[mode];
     (m.wn, m.zeta)
 }
 

@@ -135,7 +135,7 @@ pub fn modal_sensitivity<M: Model<N>, const N: usize>(
             reason: format!("must be finite and ≥ 0, got {}", opts.repeated_gap),
         });
     }
-    if !(opts.max_condition >= 1.0) {
+    if opts.max_condition.is_nan() || opts.max_condition < 1.0 {
         return Err(AnalysisError::InvalidArgument {
             name: "max_condition",
             context: CTX,
@@ -250,7 +250,7 @@ fn mode_sensitivity(
     let (v, w) = eigenvectors(a, l);
     let wv = w.dotc(&v);
     // v and w are unit vectors (singular vectors).
-    let repeated = repeated || !(wv.norm() * max_condition > 1.0);
+    let repeated = repeated || wv.norm() * max_condition <= 1.0 || wv.norm().is_nan();
     if repeated || wn == 0.0 {
         return ModeSensitivity {
             pole: l,

@@ -118,7 +118,7 @@ impl ModalSensitivity {
 /// `ω_n` and `ζ` to every parameter of the model, exact (see the module documentation).
 ///
 /// Errors: those of [`equilibrium`](fn@equilibrium) and of
-/// [`eigenvalues`](crate::eigenvalues); [`AnalysisError::Singular`] if `A = ∂f/∂x` is
+/// [`eigenvalues`]; [`AnalysisError::Singular`] if `A = ∂f/∂x` is
 /// singular at the equilibrium (a free rigid-body mode: the equilibrium is not isolated and
 /// has no derivative); [`AnalysisError::InvalidArgument`] for a `repeated_gap` that is not
 /// finite and ≥ 0.

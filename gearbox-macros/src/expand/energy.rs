@@ -44,7 +44,7 @@ pub fn energy_power(train: &Train, v: &Variant) -> (Sym, Sym, Sym) {
         if let Some(x) = &e.excitation {
             // U = v(φ)·E(δ + e(φ)), the excitation's lets recomputed where the forces are not
             // in scope (the energy function).
-            let ex = super::code::excitation_lets(train, v, i, x);
+            let ex = super::excitation::excitation_lets(train, v, i, x);
             let exc = ex.code;
             let de = Sym::add(vec![(false, d.clone()), (false, ex.error.clone())]).code();
             let en = stored_energy(train, e, &Sym::Raw(String::new(), quote!(__dd))).code();

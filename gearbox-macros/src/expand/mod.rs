@@ -7,6 +7,7 @@
 
 mod code;
 mod energy;
+mod excitation;
 mod switching;
 mod text;
 mod variant;

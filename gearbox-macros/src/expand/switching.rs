@@ -334,7 +334,7 @@ pub fn switching(
             quote!(__acc[#k])
         }
         State::Deflection(i) => f.rate[i].code(),
-        State::Phase(i) => super::code::phase_rate(train, v, i).code(),
+        State::Phase(i) => super::excitation::phase_rate(train, v, i).code(),
     });
     // Per element: [slip, slip rate, force, kinetic, holding, extra].
     let values = v.switches.iter().enumerate().map(|(c, sref)| {

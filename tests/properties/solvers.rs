@@ -161,15 +161,26 @@ const SWITCHING_SPAN: f64 = 0.05;
 /// restarts the solvers, and a contact amplifies what they differed by before it.
 const SWITCHING_AGREE: f64 = 1000.0;
 
+/// How much a hundredfold tighter tolerance must shrink a switching model's solver
+/// difference where it exceeds [`SWITCHING_AGREE`] (a hundredfold for a solver whose error
+/// is proportional to its tolerance; tenfold leaves room for the event locations).
+const SWITCHING_CONVERGENCE: f64 = 10.0;
+
 /// A model with switching elements: the hybrid simulation with ode45, dopri5 and rodas agree
-/// at 8 points of a step response from rest, events located by each.
+/// at 8 points of a step response from rest, events located by each: within
+/// [`SWITCHING_AGREE`] local tolerances, or, where the impacts amplified the difference
+/// beyond that, convergently: at a hundredfold tighter tolerance the difference shrinks by
+/// [`SWITCHING_CONVERGENCE`] at least. (A backlash pair with a light pinion and a
+/// 7600 rad/s mesh mode rattles 23 times in 50 ms; every impact multiplies what the solvers
+/// differed by, and dopri5 ended 2800 local tolerances from the tight solution, rodas 120,
+/// both errors proportional to the tolerance.)
 fn switching_solvers_agree<M: Model<N>, const N: usize>(
     m: &M,
     p: &[f64],
     u: &[f64],
 ) -> Result<(), TestCaseError> {
-    use gearbox::{Method, Signal, SimOptions, simulate};
-    let signals: Vec<Signal> = u.iter().map(|v| Signal::Constant(*v)).collect();
+    use gearbox::{Method, SimOptions, Trajectory, simulate};
+    let signals: Vec<gearbox::Signal> = u.iter().map(|v| gearbox::Signal::Constant(*v)).collect();
     let run = |method: Method| {
         let opts = SimOptions {
             method,
@@ -178,41 +189,51 @@ fn switching_solvers_agree<M: Model<N>, const N: usize>(
         simulate(m, p, &signals, 0.0, SWITCHING_SPAN, SVector::zeros(), &opts)
             .map_err(|e| TestCaseError::fail(format!("{}/{}: {e}", M::TRAIN, M::VARIANT)))
     };
-    let d = run(Method::Dopri5(Dopri5Options::with_tolerances(RTOL, ATOL)))?;
-    let others = [
-        (
-            "ode45",
-            run(Method::Ode45(Ode45Options {
-                rtol: RTOL,
-                atol: ATOL,
+    let solve = |name: &str, rtol: f64, atol: f64| {
+        run(match name {
+            "dopri5" => Method::Dopri5(Dopri5Options::with_tolerances(rtol, atol)),
+            "ode45" => Method::Ode45(Ode45Options {
+                rtol,
+                atol,
                 ..Ode45Options::default()
-            }))?,
-        ),
-        (
-            "rodas",
-            run(Method::Rodas(RodasOptions::with_tolerances(RTOL, ATOL)))?,
-        ),
-    ];
-    let peak: [f64; N] =
-        core::array::from_fn(|i| d.x.iter().map(|x| x[i].abs()).fold(0.0, f64::max));
-    for (name, o) in &others {
+            }),
+            _ => Method::Rodas(RodasOptions::with_tolerances(rtol, atol)),
+        })
+    };
+    // The largest difference from dopri5 over the 8 points and the states, in units of the
+    // local tolerance of `rtol` (of each state's peak), with where it is.
+    let worst = |a: &Trajectory<N>, b: &Trajectory<N>, rtol: f64, atol: f64| {
+        let peak: [f64; N] =
+            core::array::from_fn(|i| b.x.iter().map(|x| x[i].abs()).fold(0.0, f64::max));
+        let mut w = (0.0, 0.0, 0);
         for k in 1..=8 {
             let t = SWITCHING_SPAN * k as f64 / 8.0;
-            let (xa, _) = o.sample(t).unwrap();
-            let (xb, _) = d.sample(t).unwrap();
+            let (xa, xb) = (a.sample(t).unwrap().0, b.sample(t).unwrap().0);
             for i in 0..N {
-                let bound = SWITCHING_AGREE * (RTOL * peak[i] + ATOL);
-                prop_assert!(
-                    (xa[i] - xb[i]).abs() <= bound,
-                    "{}/{}: {name} and dopri5 differ in {} at t = {t}: {:e} vs {:e}",
-                    M::TRAIN,
-                    M::VARIANT,
-                    M::STATES[i],
-                    xa[i],
-                    xb[i]
-                );
+                let units = (xa[i] - xb[i]).abs() / (rtol * peak[i] + atol);
+                if units > w.0 {
+                    w = (units, t, i);
+                }
             }
         }
+        w
+    };
+    let d = solve("dopri5", RTOL, ATOL)?;
+    for name in ["ode45", "rodas"] {
+        let (units, t, i) = worst(&solve(name, RTOL, ATOL)?, &d, RTOL, ATOL);
+        if units <= SWITCHING_AGREE {
+            continue;
+        }
+        let (rt, at) = (RTOL / 100.0, ATOL / 100.0);
+        let (tight, ..) = worst(&solve(name, rt, at)?, &solve("dopri5", rt, at)?, RTOL, ATOL);
+        prop_assert!(
+            tight <= units / SWITCHING_CONVERGENCE,
+            "{}/{}: {name} and dopri5 differ by {units:.0} local tolerances in {} at t = {t}, \
+             and by {tight:.0} at a hundredfold tighter tolerance (not convergent)",
+            M::TRAIN,
+            M::VARIANT,
+            M::STATES[i]
+        );
     }
     Ok(())
 }
@@ -224,4 +245,28 @@ proptest! {
     fn two_solvers_agree_on_a_step_response(d in draw()) {
         every_variant(|| SolversAgree(&d))?;
     }
+}
+
+/// The draw that found the need for the convergence clause of [`switching_solvers_agree`]: a backlash
+/// pair with a light pinion and a stiff mesh (mesh mode ≈ 7600 rad/s), 5.38 N·m.
+#[test]
+fn switching_solvers_agree_on_a_stiff_backlash_pair() {
+    let mut param_exp = vec![0.0; super::max_params()];
+    param_exp[..7].copy_from_slice(&[
+        -0.9751373964913703,
+        0.0,
+        0.7286846452851081,
+        -0.5437140352949436,
+        0.8374123689251064,
+        -0.018706695728875393,
+        0.6421762232010624,
+    ]);
+    let d = Draw {
+        param_exp,
+        state: vec![0.0; super::max_states()],
+        input: vec![0.2826338949117721; super::max_inputs()],
+    };
+    gearbox::models::visit("backlash_pair", Some("compliant"), SolversAgree(&d))
+        .expect("backlash_pair/compliant is a model")
+        .expect("the solvers agree");
 }

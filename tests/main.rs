@@ -30,6 +30,7 @@ mod state_space;
 mod sweep;
 mod switching;
 mod tiltrotor_equations;
+mod trajectory_sensitivity;
 mod ui;
 mod usage_errors;
 mod user_crate;

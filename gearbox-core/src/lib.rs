@@ -87,7 +87,7 @@ pub mod verify;
 // `gearbox::verify::Compared`, ...) still compiles. Hidden: the folders are the documented
 // paths.
 #[doc(hidden)]
-pub use hybrid::{complementarity, constrained, switching};
+pub use hybrid::{complementarity, constrained, switching, trajectory_sensitivity};
 #[doc(hidden)]
 pub use linalg::{elimination as block_solve, lu};
 #[doc(hidden)]
@@ -136,6 +136,9 @@ pub use model::{
 pub use ode::dopri5::{Dopri5Options, dopri5, dopri5_observed};
 pub use ode::ode45::{Ode45Options, ode45, ode45_observed};
 pub use ode::rodas::{RodasOptions, rodas, rodas_observed};
+pub use ode::rodas_sensitivity::{
+    RodasSensitivityOptions, SensitivitySolution, SensitivitySystem, rodas_sensitivity,
+};
 pub use ode::system::{FnSystem, OdeSystem, Plant};
 pub use ode::{
     DenseOutput, DenseStep, Interpolant, NoObserver, Solution, SolveError, Stats, StepControl,
@@ -147,6 +150,11 @@ pub use signal::{Signal, SignalError, Table};
 
 // --- switching and time ---
 pub use hybrid::complementarity::{ModeError, ModeOptions};
+pub use hybrid::trajectory_sensitivity::{
+    MetricSensitivity, PointSensitivity, SensitivityPlant, SensitivityTrajectory,
+    equilibrium_sensitivity, metric_sensitivity, output_sensitivity, point_sensitivity,
+    simulate_sensitivity,
+};
 pub use hybrid::{
     Event, EventKind, Method, SignalPlant, SimError, SimOptions, Trajectory, simulate,
 };

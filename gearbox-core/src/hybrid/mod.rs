@@ -32,6 +32,7 @@ pub mod signal_plant;
 pub mod simulate;
 pub mod switching;
 pub mod trajectory;
+pub mod trajectory_sensitivity;
 
 pub use events::{Event, EventKind};
 pub use signal_plant::{MAX_INPUTS, SignalPlant};

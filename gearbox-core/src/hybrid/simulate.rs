@@ -294,7 +294,7 @@ pub fn simulate<M: Model<N>, const N: usize>(
     Ok(traj)
 }
 
-fn add_stats(into: &mut Stats, s: &Stats) {
+pub(super) fn add_stats(into: &mut Stats, s: &Stats) {
     into.steps += s.steps;
     into.rejected += s.rejected;
     into.rhs_evals += s.rhs_evals;

@@ -33,6 +33,7 @@ pub mod ode45;
 mod output;
 pub mod reference_problems;
 pub mod rodas;
+pub mod rodas_sensitivity;
 mod solution;
 mod start;
 mod step_control;

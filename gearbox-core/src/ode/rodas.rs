@@ -58,50 +58,50 @@ pub use crate::linalg::lu::{Lu, STACK_LU_MAX};
 
 /* Rodas4 coefficients: RODAS with METH = 1 (Hairer & Wanner II, §IV.7), in the transformed
  * form of rodas.f. αᵢ = C2..C4, γᵢ = D1..D4, aᵢⱼ = Aij, cᵢⱼ = Cij. */
-const GAMMA: f64 = 0.25;
-const C2: f64 = 0.386;
-const C3: f64 = 0.21;
-const C4: f64 = 0.63;
-const D1: f64 = 0.25;
-const D2: f64 = -0.1043;
-const D3: f64 = 0.1035;
-const D4: f64 = -0.3620000000000023e-01;
-const A21: f64 = 0.1544000000000000e+01;
-const A31: f64 = 0.9466785280815826e+00;
-const A32: f64 = 0.2557011698983284e+00;
-const A41: f64 = 0.3314825187068521e+01;
-const A42: f64 = 0.2896124015972201e+01;
-const A43: f64 = 0.9986419139977817e+00;
-const A51: f64 = 0.1221224509226641e+01;
-const A52: f64 = 0.6019134481288629e+01;
-const A53: f64 = 0.1253708332932087e+02;
-const A54: f64 = -0.6878860361058950e+00;
-const C21: f64 = -0.5668800000000000e+01;
-const C31: f64 = -0.2430093356833875e+01;
-const C32: f64 = -0.2063599157091915e+00;
-const C41: f64 = -0.1073529058151375e+00;
-const C42: f64 = -0.9594562251023355e+01;
-const C43: f64 = -0.2047028614809616e+02;
-const C51: f64 = 0.7496443313967647e+01;
-const C52: f64 = -0.1024680431464352e+02;
-const C53: f64 = -0.3399990352819905e+02;
-const C54: f64 = 0.1170890893206160e+02;
-const C61: f64 = 0.8083246795921522e+01;
-const C62: f64 = -0.7981132988064893e+01;
-const C63: f64 = -0.3152159432874371e+02;
-const C64: f64 = 0.1631930543123136e+02;
-const C65: f64 = -0.6058818238834054e+01;
+pub(super) const GAMMA: f64 = 0.25;
+pub(super) const C2: f64 = 0.386;
+pub(super) const C3: f64 = 0.21;
+pub(super) const C4: f64 = 0.63;
+pub(super) const D1: f64 = 0.25;
+pub(super) const D2: f64 = -0.1043;
+pub(super) const D3: f64 = 0.1035;
+pub(super) const D4: f64 = -0.3620000000000023e-01;
+pub(super) const A21: f64 = 0.1544000000000000e+01;
+pub(super) const A31: f64 = 0.9466785280815826e+00;
+pub(super) const A32: f64 = 0.2557011698983284e+00;
+pub(super) const A41: f64 = 0.3314825187068521e+01;
+pub(super) const A42: f64 = 0.2896124015972201e+01;
+pub(super) const A43: f64 = 0.9986419139977817e+00;
+pub(super) const A51: f64 = 0.1221224509226641e+01;
+pub(super) const A52: f64 = 0.6019134481288629e+01;
+pub(super) const A53: f64 = 0.1253708332932087e+02;
+pub(super) const A54: f64 = -0.6878860361058950e+00;
+pub(super) const C21: f64 = -0.5668800000000000e+01;
+pub(super) const C31: f64 = -0.2430093356833875e+01;
+pub(super) const C32: f64 = -0.2063599157091915e+00;
+pub(super) const C41: f64 = -0.1073529058151375e+00;
+pub(super) const C42: f64 = -0.9594562251023355e+01;
+pub(super) const C43: f64 = -0.2047028614809616e+02;
+pub(super) const C51: f64 = 0.7496443313967647e+01;
+pub(super) const C52: f64 = -0.1024680431464352e+02;
+pub(super) const C53: f64 = -0.3399990352819905e+02;
+pub(super) const C54: f64 = 0.1170890893206160e+02;
+pub(super) const C61: f64 = 0.8083246795921522e+01;
+pub(super) const C62: f64 = -0.7981132988064893e+01;
+pub(super) const C63: f64 = -0.3152159432874371e+02;
+pub(super) const C64: f64 = 0.1631930543123136e+02;
+pub(super) const C65: f64 = -0.6058818238834054e+01;
 /* continuous output */
-const DD21: f64 = 0.1012623508344586e+02;
-const DD22: f64 = -0.7487995877610167e+01;
-const DD23: f64 = -0.3480091861555747e+02;
-const DD24: f64 = -0.7992771707568823e+01;
-const DD25: f64 = 0.1025137723295662e+01;
-const DD31: f64 = -0.6762803392801253e+00;
-const DD32: f64 = 0.6087714651680015e+01;
-const DD33: f64 = 0.1643084320892478e+02;
-const DD34: f64 = 0.2476722511418386e+02;
-const DD35: f64 = -0.6594389125716872e+01;
+pub(super) const DD21: f64 = 0.1012623508344586e+02;
+pub(super) const DD22: f64 = -0.7487995877610167e+01;
+pub(super) const DD23: f64 = -0.3480091861555747e+02;
+pub(super) const DD24: f64 = -0.7992771707568823e+01;
+pub(super) const DD25: f64 = 0.1025137723295662e+01;
+pub(super) const DD31: f64 = -0.6762803392801253e+00;
+pub(super) const DD32: f64 = 0.6087714651680015e+01;
+pub(super) const DD33: f64 = 0.1643084320892478e+02;
+pub(super) const DD34: f64 = 0.2476722511418386e+02;
+pub(super) const DD35: f64 = -0.6594389125716872e+01;
 
 /// One Rodas4 step: the solution, the embedded error vector and the stage values.
 #[derive(Clone, Debug)]
@@ -158,7 +158,10 @@ fn stages<S: OdeSystem<N>, const N: usize>(
 }
 
 /// The iteration matrix `I/(γh) − J`.
-fn iteration_matrix<const N: usize>(jac: &SMatrix<f64, N, N>, h: f64) -> SMatrix<f64, N, N> {
+pub(super) fn iteration_matrix<const N: usize>(
+    jac: &SMatrix<f64, N, N>,
+    h: f64,
+) -> SMatrix<f64, N, N> {
     shifted(jac, 1.0 / (GAMMA * h))
 }
 

@@ -22,6 +22,7 @@
 //! | [`periodic`](mod@periodic) | periodic steady states by shooting, Floquet multipliers and stability, harmonics, continuation |
 //! | [`spectrum`](mod@spectrum) | amplitude spectra: the FFT, windows, peaks between bins, orders, resampling, waterfalls |
 //! | [`step_metrics`](mod@step_metrics) | metrics of a step response: the report's, MATLAB's `stepinfo`, accurate ones |
+//! | [`fit`](mod@fit) | nonlinear least squares: Levenberg–Marquardt, parameter transforms, covariance, intervals, identifiability |
 //! | [`verify`](mod@verify) | a model checked against equations derived by hand |
 //! | [`linalg`](mod@linalg), [`roots`](mod@roots) | LU, elimination, eigenvalues; Brent and Illinois root finders |
 //!
@@ -68,6 +69,7 @@
 pub mod campbell;
 pub mod equilibrium;
 pub mod error;
+pub mod fit;
 pub mod hybrid;
 pub mod linalg;
 pub mod linear;
@@ -200,6 +202,12 @@ pub use step_metrics::report as report_metrics;
 pub use step_metrics::{
     AccurateMetrics, AccurateOptions, Extremum, ReportMetrics, StepInfo, StepInfoOptions, accurate,
     accurate_with_slope, findpeaks, refine_grid, stepinfo,
+};
+
+// --- fitting parameters to data ---
+pub use fit::{
+    Convergence, ErrorScale, EvalError, FitError, FitResult, FnResiduals, LmOptions, Residuals,
+    Transform, Warning, Weighted, levenberg_marquardt, normal_quantile, student_t_quantile,
 };
 
 // --- checking hand derivations ---

@@ -19,14 +19,13 @@
 //! The step is judged by the gain ratio `ρ = (cost − cost(θ + δ)) / pred`, with the reduction
 //! the linear model predicts, `pred = ½‖Jδ‖² + λ‖Dδ‖²` (equal to `cost − ½‖r + Jδ‖²` for the
 //! exact solution, but a sum of squares, so it carries no cancellation). A step with
-//! `ρ > 10⁻⁴` is accepted and `λ ← λ · max(⅓, 1 − (2ρ − 1)³)`, `ν ← 2`; otherwise it is
-//! rejected and `λ ← λ ν`, `ν ← 2ν` (H. B. Nielsen, "Damping parameter in Marquardt's
-//! method", IMM-REP-1999-05, DTU, 1999; Madsen, Nielsen & Tingleff, *Methods for Non-Linear
-//! Least Squares Problems*, 2004, §3.2). A trial point at which the problem fails to
-//! evaluate, returns NaN or ∞, or whose parameters overflow, is a rejected step too: the
-//! larger `λ` shortens the next step towards the accepted point, where the evaluation
-//! worked. (An ODE solver that fails for a far-off parameter set thus only shortens the
-//! step.)
+//! `ρ > 10⁻⁴` is accepted and `λ ← λ · max(⅓, 1 − (2ρ − 1)³)`; a rejected one multiplies
+//! `λ` by 2, 4, 8, … on consecutive rejections (Nielsen's update, in `damping.rs`: H. B.
+//! Nielsen, "Damping parameter in Marquardt's method", IMM-REP-1999-05, DTU, 1999). A
+//! trial point at which the problem fails to evaluate or returns NaN or ∞ is a rejected step
+//! too: the larger `λ` shortens the next step towards the accepted point, where the
+//! evaluation worked (an ODE solver that fails for a far-off parameter set thus only
+//! shortens the step).
 //!
 //! Stopping rules, MINPACK's (`lmder`), with `cost` at the current point:
 //! * [`Convergence::ZeroResidual`]: `cost = 0`;
@@ -42,164 +41,14 @@
 //! `e^{max_log_step}`, or a bounded one's angle by more than `π/2`, is not evaluated: `λ` is
 //! raised as for a rejected step (see [`LmOptions::max_log_step`]).
 
-use std::fmt;
-
 use nalgebra::{DMatrix, DVector};
 
+use super::damping::Damping;
 use super::error::{EvalError, FitError};
-use super::statistics::{ErrorScale, Thresholds, statistics};
+use super::options::{Convergence, LmOptions};
+use super::statistics::{Thresholds, statistics};
 use super::transform::Transform;
 use super::{FitResult, Residuals};
-
-/// Options of [`levenberg_marquardt`]: stopping rules, damping, and the thresholds of the
-/// identifiability tests.
-#[derive(Clone, Debug, PartialEq)]
-pub struct LmOptions {
-    /// Relative cost change: converged when the actual and the predicted reduction of a step
-    /// are both at most `ftol · cost`. Default `1e-10`.
-    pub ftol: f64,
-    /// Relative step size: converged when `‖D δ‖ ≤ xtol · ‖D θ‖` (scaled norms). Default
-    /// `1e-10`.
-    pub xtol: f64,
-    /// Gradient: converged when `max_j |J_jᵀ r| / (‖J_j‖ ‖r‖) ≤ gtol`, the cosine of the angle
-    /// between the residual and the Jacobian's columns. Default `1e-10`.
-    pub gtol: f64,
-    /// Maximum accepted steps (iterations). Default `100`.
-    pub max_iter: usize,
-    /// Maximum evaluations of the residuals and Jacobian, the start included (a rejected
-    /// step costs one too). Default `1000`.
-    pub max_evaluations: usize,
-    /// Starting damping `λ₀`, relative to the diagonal of `JᵀJ` (Moré's scaling makes it
-    /// unit-free): small starts close to Gauss–Newton. Default `1e-3` (Madsen, Nielsen &
-    /// Tingleff's `τ`).
-    pub initial_damping: f64,
-    /// A direction is unidentifiable when the ratio of the smallest to the largest singular
-    /// value of the column-scaled `JᵀJ` is below this. Default `1e-8` (a scaled `J` with
-    /// condition `10⁴`).
-    pub singular_tol: f64,
-    /// Two parameters are reported as [`Warning::Correlated`](super::Warning::Correlated)
-    /// when `|corr| >` this. Default `0.99`.
-    pub correlation_tol: f64,
-    /// Largest step of a [`Transform::Log`] parameter's logarithm: a step that would change
-    /// such a parameter by more than a factor `e^{max_log_step}` is shortened by raising
-    /// `λ`, without evaluating it. The Gauss–Newton model in `ln p` extrapolates badly far
-    /// from the data's scale (from a rate 100× too small it asks for `p · e^{100}`), which
-    /// would throw the search onto a plateau where the residuals no longer depend on `p`.
-    /// Default `ln 10` (a factor 10 per step); `f64::INFINITY` turns it off.
-    pub max_log_step: f64,
-    /// How `σ²` is obtained for the covariance. Default [`ErrorScale::Estimated`].
-    pub error_scale: ErrorScale,
-}
-
-impl Default for LmOptions {
-    fn default() -> Self {
-        Self {
-            ftol: 1e-10,
-            xtol: 1e-10,
-            gtol: 1e-10,
-            max_iter: 100,
-            max_evaluations: 1000,
-            initial_damping: 1e-3,
-            singular_tol: 1e-8,
-            correlation_tol: 0.99,
-            max_log_step: std::f64::consts::LN_10,
-            error_scale: ErrorScale::Estimated,
-        }
-    }
-}
-
-impl LmOptions {
-    fn check(&self) -> Result<(), FitError> {
-        let bad = |name, value, reason| {
-            Err(FitError::InvalidOption {
-                name,
-                value,
-                reason,
-            })
-        };
-        for (name, v) in [
-            ("ftol", self.ftol),
-            ("xtol", self.xtol),
-            ("gtol", self.gtol),
-        ] {
-            if !(v.is_finite() && v >= 0.0) {
-                return bad(name, v, "must be finite and ≥ 0");
-            }
-        }
-        if !(self.initial_damping.is_finite() && self.initial_damping > 0.0) {
-            return bad(
-                "initial_damping",
-                self.initial_damping,
-                "must be finite and > 0",
-            );
-        }
-        if !(0.0..1.0).contains(&self.singular_tol) {
-            return bad("singular_tol", self.singular_tol, "must lie in [0, 1)");
-        }
-        if !(self.correlation_tol > 0.0 && self.correlation_tol <= 1.0) {
-            return bad(
-                "correlation_tol",
-                self.correlation_tol,
-                "must lie in (0, 1]",
-            );
-        }
-        if self.max_log_step.is_nan() || self.max_log_step <= 0.0 {
-            return bad("max_log_step", self.max_log_step, "must be > 0");
-        }
-        if self.max_evaluations == 0 {
-            return bad("max_evaluations", 0.0, "must be ≥ 1 (the start is one)");
-        }
-        Ok(())
-    }
-}
-
-/// Why the search stopped. The first four are convergence, the others limits; either way
-/// the result holds the best point found.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Convergence {
-    /// The residuals are exactly zero.
-    ZeroResidual,
-    /// The relative cost change fell below `ftol`.
-    CostChange,
-    /// The relative step fell below `xtol`.
-    StepSize,
-    /// The residual is orthogonal to the Jacobian's columns to `gtol`.
-    Gradient,
-    /// `max_iter` accepted steps were taken.
-    MaxIterations,
-    /// `max_evaluations` evaluations were spent.
-    MaxEvaluations,
-    /// No step could be taken: the trial points near the current one did not evaluate, or
-    /// the damping overflowed.
-    Stalled,
-}
-
-impl Convergence {
-    /// Whether a convergence test was met (rather than a limit).
-    pub fn is_converged(&self) -> bool {
-        matches!(
-            self,
-            Convergence::ZeroResidual
-                | Convergence::CostChange
-                | Convergence::StepSize
-                | Convergence::Gradient
-        )
-    }
-}
-
-impl fmt::Display for Convergence {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(match self {
-            Convergence::ZeroResidual => "converged: zero residual",
-            Convergence::CostChange => "converged: relative cost change below ftol",
-            Convergence::StepSize => "converged: relative step below xtol",
-            Convergence::Gradient => "converged: gradient below gtol",
-            Convergence::MaxIterations => "stopped: iteration limit reached",
-            Convergence::MaxEvaluations => "stopped: evaluation limit reached",
-            Convergence::Stalled => "stopped: no evaluable point near the current one",
-        })
-    }
-}
 
 /// Accepted when the gain ratio exceeds this (Moré's `10⁻⁴`).
 const ACCEPT: f64 = 1e-4;
@@ -262,32 +111,8 @@ pub fn levenberg_marquardt<R: Residuals + ?Sized>(
     transforms: &[Transform],
     opts: &LmOptions,
 ) -> Result<FitResult, FitError> {
-    /* inputs */
-    let n = p0.len();
-    let m = problem.residual_count();
-    if n == 0 {
-        return Err(FitError::NoParameters);
-    }
-    if transforms.len() != n {
-        return Err(FitError::LengthMismatch {
-            what: "transforms",
-            got: transforms.len(),
-            expected: n,
-            per: "one per parameter in p0",
-        });
-    }
-    if m < n {
-        return Err(FitError::TooFewResiduals {
-            residuals: m,
-            parameters: n,
-        });
-    }
-    for (index, &value) in p0.iter().enumerate() {
-        if !value.is_finite() {
-            return Err(FitError::NonFiniteStart { index, value });
-        }
-        transforms[index].check_start(index, value)?;
-    }
+    let (m, n) = (problem.residual_count(), p0.len());
+    check_inputs(m, p0, transforms)?;
     opts.check()?;
 
     /* the start */
@@ -323,8 +148,7 @@ pub fn levenberg_marquardt<R: Residuals + ?Sized>(
         let c = x.jt.column(j).norm();
         if c > 0.0 { c } else { 1.0 }
     });
-    let mut lambda = opts.initial_damping;
-    let mut nu = 2.0;
+    let mut damping = Damping::new(opts.initial_damping);
     let (mut iterations, mut rejected, mut failed) = (0, 0, 0);
 
     /* the iteration */
@@ -343,23 +167,18 @@ pub fn levenberg_marquardt<R: Residuals + ?Sized>(
             if search.evaluations >= opts.max_evaluations {
                 break 'search Convergence::MaxEvaluations;
             }
-            if lambda > MAX_DAMPING {
+            if damping.lambda > MAX_DAMPING {
                 break 'search Convergence::Stalled;
             }
-            let Some(delta) = damped_step(&x.jt, &x.r, &d, lambda) else {
-                // Rounding made the augmented system singular (λ underflowed): damp more.
-                rejected += 1;
-                lambda *= nu;
-                nu *= 2.0;
+            let lambda = damping.lambda;
+            // A step that cannot be taken (rounding made the augmented system singular), is
+            // too long for a transformed parameter, or overflows one, is not evaluated.
+            let Some(delta) = damped_step(&x.jt, &x.r, &d, lambda)
+                .filter(|delta| !too_long(delta, transforms, opts.max_log_step))
+            else {
+                damping.reject();
                 continue;
             };
-            if too_long(&delta, transforms, opts.max_log_step) {
-                lambda *= nu;
-                nu *= 2.0;
-                continue;
-            }
-            let d_delta = d.component_mul(&delta).norm();
-            let small_step = d_delta <= opts.xtol * d.component_mul(&x.theta_vector()).norm();
             let theta: Vec<f64> = x
                 .theta
                 .iter()
@@ -371,19 +190,16 @@ pub fn levenberg_marquardt<R: Residuals + ?Sized>(
                 .zip(transforms)
                 .map(|(&t, map)| map.p(t))
                 .collect();
-            let trial = if p.iter().all(|v| v.is_finite()) {
-                search.evaluate(theta, p)?
-            } else {
-                Trial::NonFinite {
-                    what: "a parameter (overflow of the transform)".into(),
-                    value: f64::INFINITY,
-                }
-            };
-            let Trial::Point(xt) = trial else {
+            if p.iter().any(|v| !v.is_finite()) {
+                damping.reject();
+                continue;
+            }
+            let d_delta = d.component_mul(&delta).norm();
+            let small_step = d_delta <= opts.xtol * d.component_mul(&x.theta_vector()).norm();
+            let Trial::Point(xt) = search.evaluate(theta, p)? else {
                 failed += 1;
                 rejected += 1;
-                lambda *= nu;
-                nu *= 2.0;
+                damping.reject();
                 if small_step {
                     break 'search Convergence::Stalled;
                 }
@@ -403,9 +219,7 @@ pub fn levenberg_marquardt<R: Residuals + ?Sized>(
                 for j in 0..n {
                     d[j] = d[j].max(x.jt.column(j).norm());
                 }
-                lambda = (lambda * (1.0 / 3.0_f64).max(1.0 - (2.0 * rho - 1.0).powi(3)))
-                    .max(f64::MIN_POSITIVE);
-                nu = 2.0;
+                damping.accept(rho);
                 if x.cost == 0.0 {
                     break 'search Convergence::ZeroResidual;
                 }
@@ -418,8 +232,7 @@ pub fn levenberg_marquardt<R: Residuals + ?Sized>(
                 break;
             }
             rejected += 1;
-            lambda *= nu;
-            nu *= 2.0;
+            damping.reject();
             if small_cost {
                 break 'search Convergence::CostChange;
             }
@@ -463,6 +276,35 @@ pub fn levenberg_marquardt<R: Residuals + ?Sized>(
     })
 }
 
+/// The checks of the inputs, in the order of the arguments.
+fn check_inputs(m: usize, p0: &[f64], transforms: &[Transform]) -> Result<(), FitError> {
+    let n = p0.len();
+    if n == 0 {
+        return Err(FitError::NoParameters);
+    }
+    if transforms.len() != n {
+        return Err(FitError::LengthMismatch {
+            what: "transforms",
+            got: transforms.len(),
+            expected: n,
+            per: "one per parameter in p0",
+        });
+    }
+    if m < n {
+        return Err(FitError::TooFewResiduals {
+            residuals: m,
+            parameters: n,
+        });
+    }
+    for (index, &value) in p0.iter().enumerate() {
+        if !value.is_finite() {
+            return Err(FitError::NonFiniteStart { index, value });
+        }
+        transforms[index].check_start(index, value)?;
+    }
+    Ok(())
+}
+
 /// An evaluated point.
 struct Point {
     /// Search variables.
@@ -490,7 +332,7 @@ enum Trial {
     Point(Point),
     /// The problem's error.
     Failed(EvalError),
-    /// A NaN or ∞ in `r` or `J` (or in `p`).
+    /// A NaN or ∞ in `r` or `J`.
     NonFinite {
         what: String,
         value: f64,

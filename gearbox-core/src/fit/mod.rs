@@ -8,8 +8,9 @@
 //! deviations enter through [`Weighted`].
 //!
 //! * [`levenberg_marquardt`](mod@levenberg_marquardt): the search (Moré's scaled
-//!   Levenberg–Marquardt, Nielsen's damping, QR of the augmented system), its options and
-//!   stopping rules;
+//!   Levenberg–Marquardt, QR of the augmented system) and its stopping rules;
+//! * [`options`]: the options with their defaults, and why the search stopped;
+//! * `damping` (private): Nielsen's update of the damping from the gain ratio;
 //! * [`transform`]: per-parameter maps from an unconstrained search variable (positive
 //!   parameters by their logarithm, bounded ones by a sine);
 //! * [`statistics`]: covariance, standard errors and 95 % intervals at the optimum, and the
@@ -18,11 +19,27 @@
 //!
 //! A fit that stops without an error is described by a [`FitResult`]: check both
 //! [`FitResult::converged`] (did the search meet a tolerance) and
-//! [`FitResult::identifiable`] (do the data determine every parameter); an unidentifiable
-//! parameter has an infinite standard error, and [`FitResult::warnings`] names it.
+//! [`FitResult::identifiable`] (do the data determine every parameter), or
+//! [`FitResult::success`] for both; an unidentifiable parameter has an infinite standard
+//! error, and [`FitResult::warnings`] names it.
+//!
+//! For a calibration:
+//! * every evaluation returns `r` and `J` together, also at trial points that end up
+//!   rejected, so one evaluation is one simulation with its sensitivities;
+//!   [`FitResult::evaluations`] counts them, and [`LmOptions::max_evaluations`] caps them;
+//! * a simulation that fails at a trial point should return its error
+//!   ([`EvalError`], any error converts with `?`): the step is rejected and a shorter one
+//!   tried, and [`FitResult::failed_evaluations`] counts these;
+//! * measurement standard deviations: wrap the problem in [`Weighted`]; with absolute
+//!   `σ_i` set [`LmOptions::error_scale`] to [`ErrorScale::Known`], with relative weights
+//!   keep the default [`ErrorScale::Estimated`];
+//! * positive physical parameters are best searched with [`Transform::Log`], which also
+//!   makes the search scale-free in them.
 
+mod damping;
 pub mod error;
 pub mod levenberg_marquardt;
+pub mod options;
 pub mod statistics;
 pub mod student_t;
 pub mod transform;
@@ -31,7 +48,8 @@ pub mod transform;
 mod tests;
 
 pub use error::{EvalError, FitError};
-pub use levenberg_marquardt::{Convergence, LmOptions, levenberg_marquardt};
+pub use levenberg_marquardt::levenberg_marquardt;
+pub use options::{Convergence, LmOptions};
 pub use statistics::{ErrorScale, Warning};
 pub use student_t::{normal_quantile, student_t_quantile};
 pub use transform::Transform;

@@ -214,6 +214,9 @@ pub use step_metrics::{
 
 // --- fitting parameters to data ---
 pub use fit::{
+    Calibration, CalibrationError, CalibrationOptions, Gradient, Measurement, calibrate,
+};
+pub use fit::{
     Convergence, ErrorScale, EvalError, FitError, FitResult, FnResiduals, LmOptions, Residuals,
     Transform, Warning, Weighted, levenberg_marquardt, normal_quantile, student_t_quantile,
 };

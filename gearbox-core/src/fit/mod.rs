@@ -10,6 +10,8 @@
 //! * [`levenberg_marquardt`](mod@levenberg_marquardt): the search (Moré's scaled
 //!   Levenberg–Marquardt, QR of the augmented system) and its stopping rules;
 //! * [`options`]: the options with their defaults, and why the search stopped;
+//! * [`calibration`]: a model's parameters fitted to a measured output, the Jacobian from
+//!   the trajectory sensitivities;
 //! * `damping` (private): Nielsen's update of the damping from the gain ratio;
 //! * [`transform`]: per-parameter maps from an unconstrained search variable (positive
 //!   parameters by their logarithm, bounded ones by a sine);
@@ -36,6 +38,7 @@
 //! * positive physical parameters are best searched with [`Transform::Log`], which also
 //!   makes the search scale-free in them.
 
+pub mod calibration;
 mod damping;
 pub mod error;
 pub mod levenberg_marquardt;
@@ -47,6 +50,9 @@ pub mod transform;
 #[cfg(test)]
 mod tests;
 
+pub use calibration::{
+    Calibration, CalibrationError, CalibrationOptions, Gradient, Measurement, calibrate,
+};
 pub use error::{EvalError, FitError};
 pub use levenberg_marquardt::levenberg_marquardt;
 pub use options::{Convergence, LmOptions};

@@ -1,8 +1,11 @@
 //! Syntax of a `gear_train!` declaration: a typed view of the tokens, spans kept.
 //!
-//! Only syntax is checked here (the parser is `parse.rs`). Names are resolved in
-//! `resolve/`; a statement that does not parse is recorded and skipped, so the other
-//! statements are still checked and every mistake is reported in one build.
+//! Only syntax is checked here (the parser is `parse/`). Names are resolved in
+//! `resolve/`; a slip of punctuation is reported and read as meant, a statement that does
+//! not parse is recorded and skipped, so the other statements are still checked and every
+//! mistake is reported in one build, once.
+
+use std::collections::HashSet;
 
 use proc_macro2::{Span, TokenStream};
 use syn::{Expr, ExprClosure, Ident, Visibility};
@@ -45,8 +48,37 @@ pub struct Train {
     pub vis: Visibility,
     pub name: Ident,
     pub items: Vec<Item>,
-    /// Statements that did not parse (already reported, skipped).
+    /// Syntax errors, in source order: slips the parser read as meant, and statements that
+    /// did not parse (skipped).
     pub errors: Vec<syn::Error>,
+    /// What the skipped statements would have declared.
+    pub broken: Broken,
+}
+
+/// What the statements that did not parse would have declared, read from their first tokens
+/// (`KEYWORD NAME`), so that resolution reports no follow-on errors about them: a use of
+/// such a name is not "undeclared", and a train whose broken statement may have been its
+/// torque is not "driven by nothing".
+#[derive(Default)]
+pub struct Broken {
+    /// Names of broken items (for a `torque`, its input).
+    pub names: HashSet<String>,
+    /// `NAME_` of broken chains and gear sets, which generate `NAME_…` bodies and elements.
+    pub prefixes: Vec<String>,
+    /// Keywords of the broken items; `"?"` for one whose keyword is not known.
+    pub kinds: HashSet<&'static str>,
+}
+
+impl Broken {
+    /// Whether a broken statement may have declared `name`.
+    pub fn declares(&self, name: &str) -> bool {
+        self.names.contains(name) || self.prefixes.iter().any(|p| name.starts_with(p.as_str()))
+    }
+
+    /// Whether a broken statement may have been an item of one of these kinds.
+    pub fn may_be(&self, kinds: &[&str]) -> bool {
+        self.kinds.contains("?") || kinds.iter().any(|k| self.kinds.contains(k))
+    }
 }
 
 /// `key: value` pairs of an element, e.g. `{ stiffness: k1, damping: c1 }`.

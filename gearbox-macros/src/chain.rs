@@ -184,14 +184,27 @@ impl Unroll<'_> {
         let mut out: [Option<Field>; 3] = [None, None, None];
         for f in &c.fields.fields {
             let k = f.key.to_string();
-            let Some(slot) = KEYS.iter().position(|key| *key == k) else {
-                self.error_spanned(
-                    &f.key,
-                    format!(
-                        "`{k}` is not a property of a chain (expected `inertia`, `stiffness`, `damping`)"
-                    ),
-                );
-                continue;
+            let slot = match KEYS.iter().position(|key| *key == k) {
+                Some(slot) => slot,
+                None => {
+                    // A near miss is read as meant, so the chain is not also missing it.
+                    let meant = crate::suggest::closest(&k, &KEYS)
+                        .filter(|m| !c.fields.fields.iter().any(|o| o.key == m));
+                    let hint = meant
+                        .map(|m| format!("; did you mean `{m}`?"))
+                        .unwrap_or_default();
+                    self.error_spanned(
+                        &f.key,
+                        format!(
+                            "`{k}` is not a property of a chain (expected `inertia`, `stiffness`, `damping`){hint}"
+                        ),
+                    );
+                    let Some(slot) = meant.and_then(|m| KEYS.iter().position(|key| *key == m))
+                    else {
+                        continue;
+                    };
+                    slot
+                }
             };
             if out[slot].is_some() {
                 self.error_spanned(&f.key, format!("`{k}` is given twice"));
@@ -204,7 +217,8 @@ impl Unroll<'_> {
             let id = *self.next_share;
             *self.next_share += 1;
             out[slot] = Some(Field {
-                key: f.key.clone(),
+                // The key as meant (a near miss is reported above), at the key's span.
+                key: Ident::new(KEYS[slot], f.key.span()),
                 value,
                 shared: Some(Shared {
                     id,

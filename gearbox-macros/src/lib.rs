@@ -3,7 +3,7 @@
 //! The `gear_train!` proc macro of gearbox. A gear train declared in Rust source goes
 //! through four phases:
 //!
-//! 1. **parse** (`ast.rs`, `parse.rs`; `chain.rs` then unrolls each `chain` into ordinary
+//! 1. **parse** (`ast.rs`, `parse/`; `chain.rs` then unrolls each `chain` into ordinary
 //!    bodies and shafts): syntax only, spans kept;
 //! 2. **resolve** (`resolve/`): every name looked up once into the resolved train of
 //!    `model.rs`, treatments as what they contribute (constraint rows, contact springs);
@@ -51,6 +51,7 @@ mod linalg;
 mod model;
 mod parse;
 mod resolve;
+mod suggest;
 mod sym;
 
 use proc_macro2::TokenStream;
@@ -95,3 +96,6 @@ fn expand(input: TokenStream) -> TokenStream {
 pub fn gear_train_impl(input: proc_macro::TokenStream) -> proc_macro::TokenStream {
     expand(input.into()).into()
 }
+
+#[cfg(test)]
+mod mistakes;

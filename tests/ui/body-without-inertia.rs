@@ -3,7 +3,7 @@ gearbox::gear_train! {
         param j = 1.0;
         input tq;
         body a { inertia: j }
-        body b {}
+        body b {} //~ ERROR
         torque tq -> a;
     }
 }

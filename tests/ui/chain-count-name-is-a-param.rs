@@ -5,7 +5,7 @@ gearbox::gear_train! {
         param n = 3.0;
         input tq;
         body hub { inertia: j }
-        chain shaft[n = 10]: hub -> ground { inertia: j / n, stiffness: k }
+        chain shaft[n = 10]: hub -> ground { inertia: j / n, stiffness: k } //~ ERROR
         torque tq -> hub;
     }
 }

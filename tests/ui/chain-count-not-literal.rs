@@ -5,9 +5,9 @@ gearbox::gear_train! {
         param n_seg = 20.0;
         input tq;
         body hub { inertia: j }
-        chain a[N = n_seg]: hub -> ground { inertia: j / N, stiffness: k }
-        chain b[2 * 5]: hub -> free { inertia: j, stiffness: k }
-        chain c[12.0]: hub -> free { inertia: j, stiffness: k }
+        chain a[N = n_seg]: hub -> ground { inertia: j / N, stiffness: k } //~ ERROR
+        chain b[2 * 5]: hub -> free { inertia: j, stiffness: k } //~ ERROR
+        chain c[12.0]: hub -> free { inertia: j, stiffness: k } //~ ERROR
         torque tq -> hub;
     }
 }

@@ -4,7 +4,7 @@ gearbox::gear_train! {
         param k = 10.0;
         input tq;
         body hub { inertia: j }
-        chain shaft[N = 10]: hub -> ground { inertia: j * (5 - N), stiffness: k }
+        chain shaft[N = 10]: hub -> ground { inertia: j * (5 - N), stiffness: k } //~ ERROR
         torque tq -> hub;
     }
 }

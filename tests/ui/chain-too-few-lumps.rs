@@ -4,8 +4,8 @@ gearbox::gear_train! {
         param k = 10.0;
         input tq;
         body hub { inertia: j }
-        chain none[N = 0]: hub -> ground { inertia: j, stiffness: k }
-        chain one[1]: hub -> free { inertia: j, stiffness: k }
+        chain none[N = 0]: hub -> ground { inertia: j, stiffness: k } //~ ERROR
+        chain one[1]: hub -> free { inertia: j, stiffness: k } //~ ERROR
         torque tq -> hub;
     }
 }

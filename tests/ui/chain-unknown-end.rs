@@ -5,7 +5,7 @@ gearbox::gear_train! {
         input tq;
         body hub { inertia: j }
         body tip { inertia: j }
-        chain shaft[N = 8]: hub -> tpi { inertia: j / N, stiffness: k }
+        chain shaft[N = 8]: hub -> tpi { inertia: j / N, stiffness: k } //~ ERROR
         torque tq -> hub;
     }
 }

@@ -5,7 +5,7 @@ gearbox::gear_train! {
         param k = 10.0;
         input tq;
         body hub { inertia: j }
-        chain shaft[N = 50]: hub -> ground { inertia: j_shaft / N, stiffness: k }
+        chain shaft[N = 50]: hub -> ground { inertia: j_shaft / N, stiffness: k } //~ ERROR
         torque tq -> hub;
     }
 }

@@ -4,7 +4,7 @@ gearbox::gear_train! {
         param k = 10.0;
         input tq;
         body hub { inertia: j }
-        chain shaft[N = 8]: hub -> free { inertia: j / N, stifness: k }
+        chain shaft[N = 8]: hub -> free { inertia: j / N, stifness: k } //~ ERROR
         torque tq -> hub;
     }
 }

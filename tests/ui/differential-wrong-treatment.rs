@@ -5,7 +5,7 @@ gearbox::gear_train! {
         body case { inertia: j }
         body l { inertia: j }
         body r { inertia: j }
-        differential d { case: case, left: l, right: r, open, rigid }
+        differential d { case: case, left: l, right: r, open, rigid } //~ ERROR
         torque tq -> case;
     }
 }

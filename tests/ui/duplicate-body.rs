@@ -3,7 +3,7 @@ gearbox::gear_train! {
         param j = 1.0;
         input tq;
         body a { inertia: j }
-        body a { inertia: j }
+        body a { inertia: j } //~ ERROR
         torque tq -> a;
     }
 }

@@ -1,7 +1,7 @@
 gearbox::gear_train! {
     pub train t {
         param j = 1.0;
-        param j = 2.0;
+        param j = 2.0; //~ ERROR
         input tq;
         body a { inertia: j }
         torque tq -> a;

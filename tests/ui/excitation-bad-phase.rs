@@ -9,7 +9,7 @@ gearbox::gear_train! {
         input tq;
         body a { inertia: j1 }
         body b { inertia: j2 }
-        mesh m: a(r1) -> b(r2) { teeth: 20.0 -> 40.0, compliant { stiffness: k, variation: |phi| 1.0 + eps * phi.cos(), phase: time } }
+        mesh m: a(r1) -> b(r2) { teeth: 20.0 -> 40.0, compliant { stiffness: k, variation: |phi| 1.0 + eps * phi.cos(), phase: time } } //~ ERROR
         torque tq -> a;
     }
 }

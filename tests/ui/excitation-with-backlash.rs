@@ -9,7 +9,7 @@ gearbox::gear_train! {
         input tq;
         body a { inertia: j1 }
         body b { inertia: j2 }
-        mesh m: a(r1) -> b(r2) { teeth: 20.0 -> 40.0, compliant { stiffness: k, backlash: 1e-5, error: |phi| 1e-6 * phi.sin() } }
+        mesh m: a(r1) -> b(r2) { teeth: 20.0 -> 40.0, compliant { stiffness: k, backlash: 1e-5, error: |phi| 1e-6 * phi.sin() } } //~ ERROR
         torque tq -> a;
     }
 }

@@ -9,7 +9,7 @@ gearbox::gear_train! {
         input tq;
         body a { inertia: j1 }
         body b { inertia: j2 }
-        mesh m: a(r1) -> b(r2) { compliant { stiffness: k, variation: |phi| 1.0 + eps * phi.cos() } }
+        mesh m: a(r1) -> b(r2) { compliant { stiffness: k, variation: |phi| 1.0 + eps * phi.cos() } } //~ ERROR
         torque tq -> a;
     }
 }

@@ -5,7 +5,7 @@ gearbox::gear_train! {
         param beta = 5.0;
         input tq;
         body a { inertia: j }
-        friction oil: a = |w| c3 * w + betta * w.powi(3);
+        friction oil: a = |w| c3 * w + betta * w.powi(3); //~ ERROR
         torque tq -> a;
     }
 }

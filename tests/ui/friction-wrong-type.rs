@@ -3,7 +3,7 @@ gearbox::gear_train! {
         param j = 1.0;
         input tq;
         body a { inertia: j }
-        friction stick: a = |w| w > 0.0;
+        friction stick: a = |w| w > 0.0; //~ ERROR
         torque tq -> a;
     }
 }

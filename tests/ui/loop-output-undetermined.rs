@@ -9,7 +9,7 @@ gearbox::gear_train! {
         shaft s2: a -> b { stiffness: k }
         torque tq -> a;
         output twist = deflection(s2);
-        output spin = angle(b);
+        output spin = angle(b); //~ ERROR
     }
 }
 fn main() {}

@@ -5,7 +5,7 @@ gearbox::gear_train! {
         input tq;
         body a { inertia: j }
         body b { inertia: j }
-        mesh m: a(r) -> b(r) on b;
+        mesh m: a(r) -> b(r) on b; //~ ERROR
         torque tq -> a;
     }
 }

@@ -4,7 +4,7 @@ gearbox::gear_train! {
         param r = 0.1;
         input tq;
         body a { inertia: j }
-        mesh m: a(r) -> ground(r);
+        mesh m: a(r) -> ground(r); //~ ERROR
         torque tq -> a;
     }
 }

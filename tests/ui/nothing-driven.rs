@@ -1,5 +1,5 @@
 gearbox::gear_train! {
-    pub train t {
+    pub train t { //~ ERROR
         param j = 1.0;
         param k = 10.0;
         body a { inertia: j }

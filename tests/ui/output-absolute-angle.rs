@@ -7,7 +7,7 @@ gearbox::gear_train! {
         body b { inertia: j }
         shaft s: a -> b { stiffness: k }
         torque tq -> a;
-        output spin = angle(a);
+        output spin = angle(a); //~ ERROR
     }
 }
 fn main() {}

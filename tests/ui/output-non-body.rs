@@ -6,7 +6,7 @@ gearbox::gear_train! {
         body a { inertia: j }
         shaft s: a -> ground { stiffness: k }
         torque tq -> a;
-        output y = angle(s);
+        output y = angle(s); //~ ERROR
     }
 }
 fn main() {}

@@ -6,7 +6,7 @@ gearbox::gear_train! {
         body sun { inertia: j }
         body ring { inertia: j }
         planetary stage {
-            sun: sun(r), ring: ring(0.3), carrier: sun,
+            sun: sun(r), ring: ring(0.3), carrier: sun, //~ ERROR
             planets: 3, planet_inertia: j, planet_mass: j,
         }
         torque tq -> sun;

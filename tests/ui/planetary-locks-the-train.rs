@@ -4,7 +4,7 @@ gearbox::gear_train! {
         param r = 0.1;
         input tq;
         body sun { inertia: j }
-        planetary stage {
+        planetary stage { //~ ERROR
             sun: sun(r), ring: ground(0.3), carrier: ground,
             planets: 3, planet_inertia: j, planet_mass: j,
         }

@@ -6,7 +6,7 @@ gearbox::gear_train! {
         body sun { inertia: j }
         body carrier { inertia: j }
         planetary stage {
-            sun: sun(r), ring: gear9(0.3), carrier: carrier,
+            sun: sun(r), ring: gear9(0.3), carrier: carrier, //~ ERROR
             planets: 3, planet_inertia: j, planet_mass: j,
         }
         torque tq -> sun;

@@ -5,7 +5,7 @@ gearbox::gear_train! {
         body sun { inertia: j }
         body carrier { inertia: j }
         planetary stage {
-            sun: sun, ring: ground(0.3), carrier: carrier,
+            sun: sun, ring: ground(0.3), carrier: carrier, //~ ERROR
             planets: 3, planet_inertia: j, planet_mass: j,
         }
         torque tq -> sun;

@@ -5,7 +5,7 @@ gearbox::gear_train! {
         input tq;
         body sun { inertia: j }
         body carrier { inertia: j }
-        planetary stage {
+        planetary stage { //~ ERROR
             sun: sun(r), ring: ground(0.3), carrier: carrier,
             planet_inertia: j, planet_mass: j,
         }

@@ -7,7 +7,7 @@ gearbox::gear_train! {
         body sun { inertia: j }
         body carrier { inertia: j }
         planetary stage {
-            sun: sun(r_s), ring: ground(r_r), carrier: carrier,
+            sun: sun(r_s), ring: ground(r_r), carrier: carrier, //~ ERROR
             planets: 3, planet_inertia: j, planet_mass: j,
         }
         torque tq -> sun;

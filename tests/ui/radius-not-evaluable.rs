@@ -5,7 +5,7 @@ gearbox::gear_train! {
         input tq;
         body a { inertia: j }
         body b { inertia: j }
-        mesh m: a(r.tanh()) -> b(r);
+        mesh m: a(r.tanh()) -> b(r); //~ ERROR
         torque tq -> a;
     }
 }

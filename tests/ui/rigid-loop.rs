@@ -10,7 +10,7 @@ gearbox::gear_train! {
         body c { inertia: j }
         mesh ab: a(r1) -> b(r2);
         mesh bc: b(r2) -> c(r3);
-        mesh ca: c(r1) -> a(r3);
+        mesh ca: c(r1) -> a(r3); //~ ERROR
         torque tq -> a;
     }
 }

@@ -6,10 +6,10 @@ gearbox::gear_train! {
         param k = 10.0;
         input tq;
         body a { inertia: j }
-        body a { inertia: j }
-        shaft s: a -> gear9 { stiffness: k }
-        damper d: a -> ground { damping: c }
-        mesh m: a(k) -> a(k);
+        body a { inertia: j } //~ ERROR
+        shaft s: a -> gear9 { stiffness: k } //~ ERROR
+        damper d: a -> ground { damping: c } //~ ERROR
+        mesh m: a(k) -> a(k); //~ ERROR
         torque tq -> a;
     }
 }

@@ -4,7 +4,7 @@ gearbox::gear_train! {
         param k = 10.0;
         input tq;
         body a { inertia: j }
-        shaft s: a -> a { stiffness: k }
+        shaft s: a -> a { stiffness: k } //~ ERROR
         torque tq -> a;
     }
 }

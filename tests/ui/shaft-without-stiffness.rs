@@ -4,7 +4,7 @@ gearbox::gear_train! {
         param c = 1.0;
         input tq;
         body a { inertia: j }
-        shaft s: a -> ground { damping: c }
+        shaft s: a -> ground { damping: c } //~ ERROR
         torque tq -> a;
     }
 }

@@ -11,7 +11,7 @@ gearbox::gear_train! {
             planets: 3, planet_inertia: j, planet_mass: j,
         }
         torque tq -> sun;
-        variant rigid { states [speed(sun), speed(ring), speed(carrier)] }
+        variant rigid { states [speed(sun), speed(ring), speed(carrier)] } //~ ERROR
     }
 }
 fn main() {}

@@ -9,7 +9,7 @@ gearbox::gear_train! {
         shaft s1: a -> b { stiffness: k }
         shaft s2: a -> b { stiffness: k }
         torque tq -> a;
-        variant default { states [speed(a), speed(b), deflection(s1), deflection(s2)] }
+        variant default { states [speed(a), speed(b), deflection(s1), deflection(s2)] } //~ ERROR
     }
 }
 fn main() {}

@@ -7,7 +7,7 @@ gearbox::gear_train! {
         body b { inertia: j }
         shaft s: a -> b { stiffness: k }
         torque tq -> a;
-        variant default { states [speed(a), speed(b)] }
+        variant default { states [speed(a), speed(b)] } //~ ERROR
     }
 }
 fn main() {}

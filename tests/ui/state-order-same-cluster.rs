@@ -10,7 +10,7 @@ gearbox::gear_train! {
         shaft s: a -> b { stiffness: k }
         mesh m: b(r) -> c(r);
         torque tq -> a;
-        variant rigid { states [speed(a), speed(b), speed(c), deflection(s)] }
+        variant rigid { states [speed(a), speed(b), speed(c), deflection(s)] } //~ ERROR
     }
 }
 fn main() {}

@@ -9,7 +9,7 @@ gearbox::gear_train! {
         input tq;
         body a { inertia: j1 }
         body b { inertia: j2 }
-        mesh m: a(r1) -> b(r2) { teeth: 20.0 -> 30.0, compliant { stiffness: k } }
+        mesh m: a(r1) -> b(r2) { teeth: 20.0 -> 30.0, compliant { stiffness: k } } //~ ERROR
         torque tq -> a;
     }
 }

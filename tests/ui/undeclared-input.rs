@@ -3,7 +3,7 @@ gearbox::gear_train! {
         param j = 1.0;
         input tq;
         body a { inertia: j }
-        torque tm -> a;
+        torque tm -> a; //~ ERROR
         torque tq -> a;
     }
 }

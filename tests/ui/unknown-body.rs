@@ -4,7 +4,7 @@ gearbox::gear_train! {
         param k = 10.0;
         input tq;
         body a { inertia: j }
-        shaft s: a -> gear4 { stiffness: k }
+        shaft s: a -> gear4 { stiffness: k } //~ ERROR
         torque tq -> a;
     }
 }

@@ -3,7 +3,7 @@ gearbox::gear_train! {
         param j = 1.0;
         input tq;
         body a { inertia: j }
-        spring s: a -> ground { stiffness: j }
+        spring s: a -> ground { stiffness: j } //~ ERROR
         torque tq -> a;
     }
 }

@@ -2,7 +2,7 @@ gearbox::gear_train! {
     pub train t {
         param j = 1.0;
         input tq;
-        body a { inertia: j9 }
+        body a { inertia: j9 } //~ ERROR
         torque tq -> a;
     }
 }

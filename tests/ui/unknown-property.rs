@@ -4,7 +4,7 @@ gearbox::gear_train! {
         param k = 10.0;
         input tq;
         body a { inertia: j }
-        shaft s: a -> ground { stifness: k }
+        shaft s: a -> ground { stifness: k } //~ ERROR
         torque tq -> a;
     }
 }

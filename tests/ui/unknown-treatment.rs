@@ -5,7 +5,7 @@ gearbox::gear_train! {
         input tq;
         body a { inertia: j }
         body b { inertia: j }
-        mesh m: a(r) -> b(r) { rigid, elastic { stiffness: r } }
+        mesh m: a(r) -> b(r) { rigid, elastic { stiffness: r } } //~ ERROR
         torque tq -> a;
     }
 }

@@ -7,7 +7,7 @@ gearbox::gear_train! {
         body b { inertia: j }
         mesh m: a(r) -> b(r) { rigid, slip { damping: r } }
         torque tq -> a;
-        variant stiff { states [speed(a)] }
+        variant stiff { states [speed(a)] } //~ ERROR
     }
 }
 fn main() {}

@@ -139,13 +139,20 @@ pub(super) fn derive(
                 .iter()
                 .map(|&i| format!("deflection({})", v.elements[i].name)),
         );
-        problems.push(Problem::StateList {
-            span: kw,
-            message: format!(
-                "the states of variant `{vname}` must list every state once; missing: {}",
-                missing.join(", ")
-            ),
-        });
+        // An entry rejected above took the place of a missing state: one mistake, so the
+        // missing states join its message rather than make a second error.
+        match problems.first_mut() {
+            Some(Problem::StateList { message, .. }) => {
+                message.push_str(&format!("; missing from the list: {}", missing.join(", ")));
+            }
+            _ => problems.push(Problem::StateList {
+                span: kw,
+                message: format!(
+                    "the states of variant `{vname}` must list every state once; missing: {}",
+                    missing.join(", ")
+                ),
+            }),
+        }
     }
     if !problems.is_empty() {
         return Err(problems);

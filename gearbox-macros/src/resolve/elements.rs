@@ -202,7 +202,7 @@ fn friction(
         }
     };
     if let Some(v) = &var {
-        let mut known: HashSet<String> = names.params.keys().cloned().collect();
+        let mut known = names.known(false);
         known.insert(v.to_string());
         expr::check_idents(
             cx,

@@ -3,7 +3,7 @@
 
 use super::elements::{Claims, add_term};
 use super::springs::{SPRING_KEYS, SpringSpec, spring};
-use super::{Names, body_or_ground, field_value, fields, value};
+use super::{Names, body_or_ground, field_value, fields, treatment_name, value};
 use crate::ast;
 use crate::ctxt::Ctxt;
 use crate::model::{
@@ -53,7 +53,7 @@ fn phase_law(names: &Names, cx: &Ctxt, e: &syn::Expr, role: &str, mesh: &str) ->
             return None;
         }
     };
-    let mut known: std::collections::HashSet<String> = names.params.keys().cloned().collect();
+    let mut known = names.known(false);
     known.insert(var.to_string());
     crate::expr::check_idents(
         cx,
@@ -82,7 +82,15 @@ fn contact_treatments(
 ) -> Vec<ContactTreatment> {
     let mut out: Vec<ContactTreatment> = Vec::new();
     for t in list {
-        let k = t.kind.to_string();
+        let Some(k) = treatment_name(
+            cx,
+            t,
+            &["rigid", "compliant", "slip", "lossy"],
+            "mesh",
+            "`rigid`, `compliant { stiffness, damping }`, `slip { damping }` or `lossy { forward, backward }`",
+        ) else {
+            continue;
+        };
         if out.iter().any(|(n, _, _, _, _)| *n == k) {
             cx.error_spanned_by(&t.kind, format!("treatment `{k}` is given twice"));
             continue;
@@ -225,10 +233,8 @@ fn contact_treatments(
                 }
                 (stiff, damp)
             }
-            _ => {
-                cx.error_spanned_by(&t.kind, format!("unknown mesh treatment `{k}` (expected `rigid`, `compliant {{ stiffness, damping }}`, `slip {{ damping }}` or `lossy {{ forward, backward }}`)"));
-                continue;
-            }
+            // Not a treatment name: `treatment_name` reported it.
+            _ => continue,
         };
         out.push((k, stiff, damp, eff, excited));
     }

@@ -31,6 +31,7 @@ use crate::expr;
 use crate::model::{
     self, Body, Input, Param, ParamKind, SAMPLES, Torque, Train, Value, VariantDecl,
 };
+use crate::suggest;
 
 fn split_doc(docs: &[String]) -> (String, String) {
     let doc = docs.join(" ").trim().to_string();
@@ -171,6 +172,18 @@ fn params(train: &mut Train, names: &mut Names, cx: &Ctxt) {
 }
 
 impl Names<'_> {
+    /// The names a user expression may read: the parameters (and, with `inputs`, the
+    /// inputs), and the names of statements that did not parse, which are not reported
+    /// again as unknown.
+    pub(crate) fn known(&self, inputs: bool) -> HashSet<String> {
+        let mut known: HashSet<String> = self.params.keys().cloned().collect();
+        if inputs {
+            known.extend(self.inputs.keys().cloned());
+        }
+        known.extend(self.train.broken.names.iter().cloned());
+        known
+    }
+
     fn param_hint(&self) -> String {
         let mut v: Vec<_> = self.params.iter().collect();
         v.sort_by_key(|(_, i)| **i);
@@ -192,9 +205,33 @@ pub(crate) fn value(
     need: ParamKind,
     role: String,
 ) -> usize {
-    let known: HashSet<String> = names.params.keys().cloned().collect();
-    expr::check_idents(cx, e, &known, &role, &names.param_hint());
+    if let Expr::Closure(c) = e {
+        cx.error_spanned_by(
+            c,
+            format!(
+                "the {role} is a value, not a law: write an expression of the parameters; {LAWS}"
+            ),
+        );
+        return placeholder(train, names, c.or1_token.span, role);
+    }
+    expr::check_idents(cx, e, &names.known(false), &role, &names.param_hint());
     derived_value(train, names, e, need, role, None)
+}
+
+/// The properties that take a law `|x| …`, for the message of a closure where a value
+/// belongs.
+pub(crate) const LAWS: &str = "a law `|x| …` is taken by a spring's `stiffness` and `energy` (a shaft, a compliant mesh), a compliant mesh's `variation` and `error`, a clutch's or brake's `kinetic`, and `friction NAME: A [-> B] = |w| …`";
+
+/// A stand-in value (1.0) for one whose mistake is already reported, so the element it
+/// belongs to is still declared and checked (a body without inertia is still a body).
+pub(crate) fn placeholder(
+    train: &mut Train,
+    names: &Names,
+    span: proc_macro2::Span,
+    role: String,
+) -> usize {
+    let one: Expr = syn::parse_quote_spanned!(span=> 1.0);
+    derived_value(train, names, &one, ParamKind::Free, role, None)
 }
 
 /// A value the macro builds from others (a planet radius): no identifier check, an optional
@@ -275,10 +312,15 @@ pub(crate) fn fields<'f>(
     for field in f {
         let k = field.key.to_string();
         if !allowed.contains(&k.as_str()) {
+            let meant =
+                suggest::closest(&k, allowed).filter(|m| !f.iter().any(|other| other.key == m));
+            let hint = meant
+                .map(|m| format!("; did you mean `{m}`?"))
+                .unwrap_or_default();
             cx.error_spanned_by(
                 &field.key,
                 format!(
-                    "`{k}` is not a property of {what} (expected {})",
+                    "`{k}` is not a property of {what} (expected {}){hint}",
                     allowed
                         .iter()
                         .map(|a| format!("`{a}`"))
@@ -286,11 +328,39 @@ pub(crate) fn fields<'f>(
                         .join(", ")
                 ),
             );
+            // Read as meant, so the element is not also reported as missing it.
+            if let Some(m) = meant {
+                out.entry(m.to_string()).or_insert(field);
+            }
         } else if out.insert(k.clone(), field).is_some() {
             cx.error_spanned_by(&field.key, format!("`{k}` is given twice"));
         }
     }
     out
+}
+
+/// The name of a treatment of a mesh or gear set among the `known` ones; an unknown one is
+/// reported, and a near miss (`complaint`) read as meant so that its variant still exists.
+pub(crate) fn treatment_name(
+    cx: &Ctxt,
+    t: &ast::Treatment,
+    known: &[&str],
+    what: &str,
+    expected: &str,
+) -> Option<String> {
+    let k = t.kind.to_string();
+    if known.contains(&k.as_str()) {
+        return Some(k);
+    }
+    let meant = suggest::closest(&k, known);
+    let hint = meant
+        .map(|m| format!("; did you mean `{m}`?"))
+        .unwrap_or_default();
+    cx.error_spanned_by(
+        &t.kind,
+        format!("unknown {what} treatment `{k}` (expected {expected}){hint}"),
+    );
+    meant.map(str::to_string)
 }
 
 fn bodies(train: &mut Train, names: &mut Names, cx: &Ctxt) {
@@ -323,13 +393,22 @@ fn bodies(train: &mut Train, names: &mut Names, cx: &Ctxt) {
                         b.fields.brace,
                         format!("body `{s}` has no inertia: write `body {s} {{ inertia: J }}`"),
                     );
-                    continue;
+                    // Still a body, so its uses are not reported as undeclared.
+                    placeholder(
+                        train,
+                        names,
+                        b.fields.brace,
+                        format!("inertia of body `{s}`"),
+                    )
                 }
             };
             add_body(train, names, b.name.clone(), inertia, false);
         }
     }
-    if train.bodies.is_empty() && !names.train.items.iter().any(|i| matches!(i, Item::Body(_))) {
+    if train.bodies.is_empty()
+        && !names.train.items.iter().any(|i| matches!(i, Item::Body(_)))
+        && !names.train.broken.may_be(&["body", "chain"])
+    {
         cx.error_spanned_by(
             &names.train.name,
             format!("train `{}` declares no body", names.train.name),
@@ -375,6 +454,8 @@ pub(crate) fn body_or_ground(
     }
     match names.bodies.get(&s) {
         Some(&i) => Some(Some(i)),
+        // Declared by a statement that did not parse: reported there.
+        None if names.train.broken.declares(&s) => None,
         None => {
             let known: Vec<&str> = names.body_order.iter().map(String::as_str).collect();
             cx.error_spanned_by(
@@ -425,6 +506,7 @@ fn torques(train: &mut Train, names: &Names, cx: &Ctxt) {
             any = true;
             let input = match names.inputs.get(&tq.input.to_string()) {
                 Some(&i) => Some(i),
+                None if names.train.broken.declares(&tq.input.to_string()) => None,
                 None => {
                     let what = if names.params.contains_key(&tq.input.to_string()) {
                         "is a parameter, not an input"
@@ -447,7 +529,9 @@ fn torques(train: &mut Train, names: &Names, cx: &Ctxt) {
             }
         }
     }
-    if !any {
+    // A statement that did not parse may have been the torque (or an input's torque).
+    let maybe_torque = names.train.broken.may_be(&["torque"]);
+    if !any && !maybe_torque {
         cx.error_spanned_by(
             &names.train.name,
             format!(
@@ -459,6 +543,7 @@ fn torques(train: &mut Train, names: &Names, cx: &Ctxt) {
     let in_laws = switches::inputs_in_laws(train);
     for (i, inp) in train.inputs.iter().enumerate() {
         if any
+            && !maybe_torque
             && !in_laws.contains(&inp.name.to_string())
             && !train.torques.iter().any(|t| t.input == i)
             && !names

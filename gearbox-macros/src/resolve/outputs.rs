@@ -215,7 +215,7 @@ fn coefficient(train: &mut Train, names: &Names, cx: &Ctxt, e: &Expr) -> Option<
     if let Some(v) = expr::number(e) {
         return Some(Sym::Num(v));
     }
-    let known: HashSet<String> = names.params.keys().cloned().collect();
+    let known = names.known(false);
     let before = cx.has_errors();
     expr::check_idents(cx, e, &known, "an output coefficient", &names.param_hint());
     if !before && cx.has_errors() {

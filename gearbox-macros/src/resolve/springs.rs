@@ -1,7 +1,7 @@
 //! The properties of a spring, a shaft's or a compliant mesh's contact: a linear stiffness or
 //! a law of the deflection (with its energy), its damping, its play.
 
-use std::collections::{HashMap, HashSet};
+use std::collections::HashMap;
 
 use syn::Expr;
 
@@ -47,7 +47,7 @@ pub(super) fn spring(
                 return None;
             }
         };
-        let mut known: HashSet<String> = names.params.keys().cloned().collect();
+        let mut known = names.known(false);
         known.insert(var.to_string());
         expr::check_idents(
             cx,

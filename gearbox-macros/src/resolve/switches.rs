@@ -103,8 +103,7 @@ pub(super) fn resolve(train: &mut Train, names: &Names, cx: &Ctxt) {
 /// A capacity: an expression of the parameters and inputs, or (`closure_ok`) a closure of
 /// the slip speed's magnitude.
 fn user_law(names: &Names, cx: &Ctxt, e: &Expr, closure_ok: bool, what: &str) -> Option<UserLaw> {
-    let mut known: HashSet<String> = names.params.keys().cloned().collect();
-    known.extend(names.inputs.keys().cloned());
+    let mut known = names.known(true);
     let hint = "a capacity may use the parameters, the inputs and, in a closure `|w| …`, the slip speed's magnitude";
     match e {
         Expr::Closure(c) if closure_ok => {
@@ -123,7 +122,7 @@ fn user_law(names: &Names, cx: &Ctxt, e: &Expr, closure_ok: bool, what: &str) ->
             })
         }
         Expr::Closure(c) => {
-            cx.error_spanned_by(c, format!("the {what} is a value, not a law: write an expression of the parameters and inputs"));
+            cx.error_spanned_by(c, format!("the {what} is a value, not a law: write an expression of the parameters and inputs; {}", super::LAWS));
             None
         }
         _ => {

@@ -6,7 +6,7 @@ use crate::ast;
 use crate::ctxt::Ctxt;
 use crate::model::{Contribution, InertiaTerm, ParamKind, Train, Treated, TreatedKind, Treatment};
 use crate::resolve::elements::{Claims, add_term};
-use crate::resolve::{Names, field_value, fields};
+use crate::resolve::{Names, field_value, fields, treatment_name};
 use crate::sym::Sym;
 
 pub(in crate::resolve) fn differential(
@@ -41,16 +41,17 @@ pub(in crate::resolve) fn differential(
     });
     let mut treatments: Vec<(String, bool)> = Vec::new();
     for t in &s.treatments {
-        let k = t.kind.to_string();
+        let Some(k) = treatment_name(
+            cx,
+            t,
+            &["open", "locked"],
+            "differential",
+            "`open` or `locked`",
+        ) else {
+            continue;
+        };
         if treatments.iter().any(|(n, _)| *n == k) {
             cx.error_spanned_by(&t.kind, format!("treatment `{k}` is given twice"));
-            continue;
-        }
-        if k != "open" && k != "locked" {
-            cx.error_spanned_by(
-                &t.kind,
-                format!("unknown differential treatment `{k}` (expected `open` or `locked`)"),
-            );
             continue;
         }
         if let Some(fl) = &t.fields {

@@ -20,7 +20,7 @@ use crate::model::{
     TreatedKind, Treatment,
 };
 use crate::resolve::elements::{Claims, add_term};
-use crate::resolve::{Names, add_body, derived_value, field_value, fields, value};
+use crate::resolve::{Names, add_body, derived_value, field_value, fields, treatment_name, value};
 use crate::sym::Sym;
 
 /// The most planets a planetary set may have.
@@ -338,7 +338,15 @@ fn planetary_treatments(
 ) -> Vec<(String, bool, Option<CompliantSet>)> {
     let mut out: Vec<(String, bool, Option<CompliantSet>)> = Vec::new();
     for t in &s.treatments {
-        let k = t.kind.to_string();
+        let Some(k) = treatment_name(
+            cx,
+            t,
+            &["rigid", "compliant"],
+            "planetary",
+            "`rigid` or `compliant { sun_stiffness, ring_stiffness, … }`",
+        ) else {
+            continue;
+        };
         if out.iter().any(|(n, _, _)| *n == k) {
             cx.error_spanned_by(&t.kind, format!("treatment `{k}` is given twice"));
             continue;
@@ -412,10 +420,8 @@ fn planetary_treatments(
                     }),
                 ));
             }
-            _ => cx.error_spanned_by(
-                &t.kind,
-                format!("unknown planetary treatment `{k}` (expected `rigid` or `compliant {{ sun_stiffness, ring_stiffness, … }}`)"),
-            ),
+            // Not a treatment name: `treatment_name` reported it.
+            _ => {}
         }
     }
     if s.treatments.is_empty() {

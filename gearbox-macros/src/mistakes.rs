@@ -242,3 +242,49 @@ fn skipped_torque_is_not_nothing_drives() {
         &["expected `;`"],
     );
 }
+
+#[test]
+fn failure_inside_braces_keeps_the_other_errors() {
+    // syn would turn the tokens left in the braces into one "unexpected token" for the
+    // whole declaration, losing the other statements' errors (and the stubs).
+    let errs = errors(train(
+        "body d { inertia: j1 3 } shaft q: a -> nowhere { stiffness: k }",
+    ));
+    assert_eq!(errs.len(), 2, "{errs:#?}");
+    assert!(errs[0].contains("expected `,`"), "{errs:?}");
+    assert!(
+        errs[1].contains("`nowhere` is not a declared body"),
+        "{errs:?}"
+    );
+    let errs = errors(train(
+        "body d { inertia: j1 } mesh q: a(r1 r2) -> d(r2); shaft s2: a -> nowhere { stiffness: k }",
+    ));
+    assert_eq!(errs.len(), 2, "{errs:#?}");
+    assert!(
+        errs[0].contains("unexpected token after the radius"),
+        "{errs:?}"
+    );
+}
+
+#[test]
+fn misspelled_mesh_word() {
+    one_error(
+        train("body d { inertia: j1 } mesh q: a(r1) -> d(r2) extrenal;"),
+        &["did you mean `external`?"],
+    );
+    one_error(
+        train("body d { inertia: j1 } mesh q: a(r1) -> d(r2) torque tq -> d;"),
+        &["write `mesh q: a(r1) -> d(r2);`"],
+    );
+}
+
+#[test]
+fn wrong_arrow() {
+    one_error(
+        train("body d { inertia: j1 } friction f: d => ground = |w| c * w;"),
+        &[
+            "expected `->` after `d`, found `=>`",
+            "write `friction f: d -> ground`",
+        ],
+    );
+}

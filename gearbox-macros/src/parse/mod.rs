@@ -2,6 +2,7 @@
 //! Items are dispatched on their keyword; `recover.rs` reads slips of punctuation as meant
 //! and skips a statement that does not parse, so that each mistake is reported once.
 
+mod gears;
 mod recover;
 
 use proc_macro2::{Span, TokenStream, TokenTree};
@@ -89,21 +90,28 @@ impl Parse for Train {
         let mut items = Vec::new();
         let mut broken = Broken::default();
         while !content.is_empty() {
-            let start = content.fork();
+            // Each statement is parsed on a fork, which has its own record of tokens left
+            // unparsed in a group: a statement that fails inside its braces must not turn
+            // the whole declaration into syn's single "unexpected token".
+            let statement = content.fork();
             let before = slips.len();
-            match item(&content, &slips) {
-                Ok(item) => items.push(item),
+            match item(&statement, &slips) {
+                Ok(item) => {
+                    content.advance_to(&statement);
+                    items.push(item);
+                }
                 Err(e) => {
                     // The statement's first error only: a slip recorded before the failure
                     // is that error, and the failure may follow from how the slip was read.
                     if slips.len() == before {
                         slips.push(e);
+                    } else {
+                        slips.truncate(before + 1);
                     }
-                    recover::broken(&start.fork(), &mut broken);
-                    // Skip from the statement's start, not from where it failed (which
-                    // may be past its braces).
-                    recover::skip_statement(&start);
-                    content.advance_to(&start);
+                    recover::broken(&content.fork(), &mut broken);
+                    let skip = content.fork();
+                    recover::skip_statement(&skip);
+                    content.advance_to(&skip);
                 }
             }
         }
@@ -221,8 +229,10 @@ fn item_after(
 ) -> syn::Result<Item> {
     match head.kw {
         "chain" => parse_chain(head.span, input, slips).map(Item::Chain),
-        "planetary" => parse_set(SetKind::Planetary, head.span, input, slips).map(Item::Set),
-        "differential" => parse_set(SetKind::Differential, head.span, input, slips).map(Item::Set),
+        "planetary" => gears::parse_set(SetKind::Planetary, head.span, input, slips).map(Item::Set),
+        "differential" => {
+            gears::parse_set(SetKind::Differential, head.span, input, slips).map(Item::Set)
+        }
         "clutch" => parse_switch(SwitchDeclKind::Clutch, input, slips).map(Item::Switch),
         "brake" => parse_switch(SwitchDeclKind::Brake, input, slips).map(Item::Switch),
         "freewheel" => parse_switch(SwitchDeclKind::Freewheel, input, slips).map(Item::Switch),
@@ -274,7 +284,7 @@ fn item_after(
                 fields,
             }))
         }
-        "mesh" => parse_mesh(head, input, slips).map(Item::Mesh),
+        "mesh" => gears::parse_mesh(head, input, slips).map(Item::Mesh),
         "friction" => {
             let (name, a, b) = parse_ends(head.kw, input, slips)?;
             let sep = recover::equals(input)?;
@@ -317,69 +327,13 @@ fn item_after(
     }
 }
 
-/// `mesh NAME: A(RA) -> B(RB) [external | internal] [on HOUSING] { … }` or `…;`.
-fn parse_mesh(head: &Head, input: ParseStream, slips: &Slips) -> syn::Result<Mesh> {
-    let name: Ident = input.parse()?;
-    name_colon(input, slips, "mesh", &name)?;
-    let a: Ident = input.call(Ident::parse_any)?;
-    let ra;
-    parenthesized!(ra in input);
-    let ra: Expr = ra.parse()?;
-    let sep = recover::arrow(input)?;
-    let b: Ident = input.call(Ident::parse_any)?;
-    let rb;
-    parenthesized!(rb in input);
-    let rb: Expr = rb.parse()?;
-    let gear = |g: &Ident, r: &Expr| recover::short(r).map(|r| format!("{g}({r})"));
-    let (ga, gb) = (gear(&a, &ra), gear(&b, &rb));
-    let write = ga
-        .as_ref()
-        .zip(gb)
-        .map(|(ga, gb)| format!("mesh {name}: {ga} -> {gb}"));
-    sep.report(slips, "->", ga.as_deref().unwrap_or(&a.to_string()), write);
-    let sign = if input.peek(kw::external) || input.peek(kw::internal) {
-        Some(input.parse::<Ident>()?)
-    } else {
-        None
-    };
-    let carrier = if input.peek(kw::on) {
-        input.parse::<kw::on>()?;
-        Some(input.call(Ident::parse_any)?)
-    } else {
-        None
-    };
-    let mut treatments = Vec::new();
-    let mut fields = Vec::new();
-    if input.peek(syn::token::Brace) {
-        let content;
-        braced!(content in input);
-        while !content.is_empty() {
-            let start = content.cursor();
-            if property_follows(&content) {
-                fields.push(parse_property(&content, slips)?);
-            } else {
-                treatments.push(parse_treatment(&content, slips)?);
-            }
-            if !recover::comma(&content, slips, start, true)? {
-                break;
-            }
-        }
-        opt_semi(input)?;
-    } else {
-        recover::semi(input, slips, head.start)?;
+/// An error if a group has tokens left after `what`: on the statement's own fork (see
+/// `Train::parse`) syn would not report them.
+fn closed(content: ParseStream, what: &str) -> syn::Result<()> {
+    if content.is_empty() {
+        return Ok(());
     }
-    Ok(Mesh {
-        kw: head.span,
-        name,
-        a,
-        ra,
-        b,
-        rb,
-        sign,
-        carrier,
-        fields,
-        treatments,
-    })
+    Err(content.error(format!("unexpected token after {what}")))
 }
 
 /// `variant NAME { states [ … ] }`.
@@ -438,7 +392,9 @@ fn parse_ends(
     let (name, a) = if input.peek(Token![:]) && !input.peek(Token![::]) {
         input.parse::<Token![:]>()?;
         (Some(first), input.call(Ident::parse_any)?)
-    } else if input.peek(Ident::peek_any) && input.peek2(Token![->]) {
+    } else if input.peek(Ident::peek_any)
+        && (input.peek2(Token![->]) || input.peek2(Ident::peek_any))
+    {
         name_colon(input, slips, kw, &first)?;
         (Some(first), input.call(Ident::parse_any)?)
     } else {
@@ -503,122 +459,6 @@ fn parse_switch(kind: SwitchDeclKind, input: ParseStream, slips: &Slips) -> syn:
     })
 }
 
-/// Whether a property `key: value` of a mesh or gear set follows (else a treatment); `key =
-/// value` counts, a slip the property reports.
-fn property_follows(content: ParseStream) -> bool {
-    content.peek(Ident)
-        && ((content.peek2(Token![:]) && !content.peek2(Token![::]))
-            || (content.peek2(Token![=])
-                && !content.peek2(Token![==])
-                && !content.peek2(Token![=>])))
-}
-
-/// A property `key: value` of a mesh or gear set; `teeth: ZA -> ZB` (the tooth counts of
-/// the two gears, in the order the mesh or set names them) is kept as the tuple `(ZA, ZB)`.
-fn parse_property(content: ParseStream, slips: &Slips) -> syn::Result<Field> {
-    let key: Ident = content.parse()?;
-    let sep = recover::colon(content, &key)?;
-    let value: Expr = if key == "teeth" {
-        // `ZA -> ZB`: the expression parser would read `ZA -` as a subtraction.
-        let first: proc_macro2::TokenStream = content.step(|cursor| {
-            let mut rest = *cursor;
-            let mut out = proc_macro2::TokenStream::new();
-            while let Some((tt, next)) = rest.token_tree() {
-                if let proc_macro2::TokenTree::Punct(p) = &tt
-                    && p.as_char() == '-'
-                    && p.spacing() == proc_macro2::Spacing::Joint
-                    && matches!(next.punct(), Some((q, _)) if q.as_char() == '>')
-                {
-                    return Ok((out, rest));
-                }
-                if let proc_macro2::TokenTree::Punct(p) = &tt
-                    && p.as_char() == ','
-                {
-                    return Ok((out, rest));
-                }
-                out.extend([tt]);
-                rest = next;
-            }
-            Ok((out, rest))
-        })?;
-        syn::parse2(first)?
-    } else {
-        content.parse()?
-    };
-    let value = if key == "teeth" && content.peek(Token![->]) {
-        let arrow = content.parse::<Token![->]>()?;
-        let second: Expr = content.parse()?;
-        let mut elems = Punctuated::new();
-        elems.push_value(value);
-        elems.push_punct(Token![,](arrow.spans[0]));
-        elems.push_value(second);
-        Expr::Tuple(syn::ExprTuple {
-            attrs: Vec::new(),
-            paren_token: syn::token::Paren(arrow.spans[0]),
-            elems,
-        })
-    } else {
-        value
-    };
-    let write = match &value {
-        Expr::Tuple(t) if key == "teeth" => {
-            let z: Vec<Option<String>> = t.elems.iter().map(recover::short).collect();
-            match z.as_slice() {
-                [Some(za), Some(zb)] => Some(format!("teeth: {za} -> {zb}")),
-                _ => None,
-            }
-        }
-        v => recover::short(v).map(|v| format!("{key}: {v}")),
-    };
-    sep.report(slips, ":", &key.to_string(), write);
-    Ok(Field {
-        key,
-        value,
-        shared: None,
-    })
-}
-
-/// A treatment: its name, then its properties in braces if it has any.
-fn parse_treatment(input: ParseStream, slips: &Slips) -> syn::Result<Treatment> {
-    let kind: Ident = input.parse()?;
-    let fields = if input.peek(syn::token::Brace) {
-        Some(fields(input, slips)?)
-    } else {
-        None
-    };
-    Ok(Treatment { kind, fields })
-}
-
-/// `planetary NAME { … }` / `differential NAME { … }`: entries separated by commas, each a
-/// property `key: value` or a treatment `name [{ properties }]`.
-fn parse_set(kind: SetKind, kw: Span, input: ParseStream, slips: &Slips) -> syn::Result<GearSet> {
-    let name: Ident = input.parse()?;
-    let content;
-    let brace = braced!(content in input).span.join();
-    let mut fields = Vec::new();
-    let mut treatments = Vec::new();
-    while !content.is_empty() {
-        let start = content.cursor();
-        if property_follows(&content) {
-            fields.push(parse_property(&content, slips)?);
-        } else {
-            treatments.push(parse_treatment(&content, slips)?);
-        }
-        if !recover::comma(&content, slips, start, true)? {
-            break;
-        }
-    }
-    opt_semi(input)?;
-    Ok(GearSet {
-        kind,
-        kw,
-        name,
-        brace,
-        fields,
-        treatments,
-    })
-}
-
 /// `chain NAME [ [BINDER =] COUNT ] : END -> END { fields }`.
 fn parse_chain(kw: Span, input: ParseStream, slips: &Slips) -> syn::Result<Chain> {
     let name: Ident = input.parse()?;
@@ -663,12 +503,16 @@ impl Parse for StateRef {
             input.parse::<kw::speed>()?;
             let c;
             parenthesized!(c in input);
-            Ok(StateRef::Speed(c.call(Ident::parse_any)?))
+            let body = c.call(Ident::parse_any)?;
+            closed(&c, "the body's name")?;
+            Ok(StateRef::Speed(body))
         } else if la.peek(kw::deflection) {
             input.parse::<kw::deflection>()?;
             let c;
             parenthesized!(c in input);
-            Ok(StateRef::Deflection(c.call(Ident::parse_any)?))
+            let element = c.call(Ident::parse_any)?;
+            closed(&c, "the element's name")?;
+            Ok(StateRef::Deflection(element))
         } else {
             Err(la.error())
         }

@@ -4,6 +4,7 @@
 //!
 //! * `mod.rs`: parameters, inputs, values, bodies, torques, variant blocks;
 //! * `elements.rs`: shafts, dampers, friction laws, and the dispatch of the element items;
+//! * `properties.rs`: looking up an element's properties and treatments by name;
 //! * `springs.rs`: a spring's properties (stiffness or law, damping, play);
 //! * `meshes.rs`: gear meshes and the treatments of a gear contact;
 //! * `sets/`: planetary sets and differentials;
@@ -14,10 +15,13 @@
 mod elements;
 mod meshes;
 mod outputs;
+mod properties;
 mod sets;
 mod springs;
 mod switches;
 pub(crate) mod teeth;
+
+pub(crate) use properties::{fields, treatment_name};
 
 use std::cell::RefCell;
 use std::collections::{HashMap, HashSet};
@@ -31,7 +35,6 @@ use crate::expr;
 use crate::model::{
     self, Body, Input, Param, ParamKind, SAMPLES, Torque, Train, Value, VariantDecl,
 };
-use crate::suggest;
 
 fn split_doc(docs: &[String]) -> (String, String) {
     let doc = docs.join(" ").trim().to_string();
@@ -299,68 +302,6 @@ pub(crate) fn field_value(
     let v = value(train, names, cx, &f.value, need, sh.role.clone());
     names.shared.borrow_mut().insert(sh.id, v);
     v
-}
-
-/// Look up `key` among an element's fields; report unknown and duplicate keys.
-pub(crate) fn fields<'f>(
-    cx: &Ctxt,
-    f: &'f [ast::Field],
-    allowed: &[&str],
-    what: &str,
-) -> HashMap<String, &'f ast::Field> {
-    let mut out = HashMap::new();
-    for field in f {
-        let k = field.key.to_string();
-        if !allowed.contains(&k.as_str()) {
-            let meant =
-                suggest::closest(&k, allowed).filter(|m| !f.iter().any(|other| other.key == m));
-            let hint = meant
-                .map(|m| format!("; did you mean `{m}`?"))
-                .unwrap_or_default();
-            cx.error_spanned_by(
-                &field.key,
-                format!(
-                    "`{k}` is not a property of {what} (expected {}){hint}",
-                    allowed
-                        .iter()
-                        .map(|a| format!("`{a}`"))
-                        .collect::<Vec<_>>()
-                        .join(", ")
-                ),
-            );
-            // Read as meant, so the element is not also reported as missing it.
-            if let Some(m) = meant {
-                out.entry(m.to_string()).or_insert(field);
-            }
-        } else if out.insert(k.clone(), field).is_some() {
-            cx.error_spanned_by(&field.key, format!("`{k}` is given twice"));
-        }
-    }
-    out
-}
-
-/// The name of a treatment of a mesh or gear set among the `known` ones; an unknown one is
-/// reported, and a near miss (`complaint`) read as meant so that its variant still exists.
-pub(crate) fn treatment_name(
-    cx: &Ctxt,
-    t: &ast::Treatment,
-    known: &[&str],
-    what: &str,
-    expected: &str,
-) -> Option<String> {
-    let k = t.kind.to_string();
-    if known.contains(&k.as_str()) {
-        return Some(k);
-    }
-    let meant = suggest::closest(&k, known);
-    let hint = meant
-        .map(|m| format!("; did you mean `{m}`?"))
-        .unwrap_or_default();
-    cx.error_spanned_by(
-        &t.kind,
-        format!("unknown {what} treatment `{k}` (expected {expected}){hint}"),
-    );
-    meant.map(str::to_string)
 }
 
 fn bodies(train: &mut Train, names: &mut Names, cx: &Ctxt) {

@@ -4,6 +4,7 @@ mod common;
 
 mod analytic;
 mod bode;
+mod calibration;
 mod chain;
 mod cli;
 mod cli_time;

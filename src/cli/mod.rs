@@ -51,6 +51,7 @@ mod common;
 mod conformance;
 mod dte;
 mod equations;
+mod fit;
 mod linearize;
 mod models;
 mod periodic;
@@ -88,6 +89,8 @@ pub enum Command {
     Linearize(linearize::Args),
     /// Exact sensitivities of the equilibrium and of the modes (ωn, ζ) to every parameter.
     Sensitivity(sensitivity::Args),
+    /// Fit parameters to a measured output: estimates, standard errors, 95 % intervals, correlations.
+    Fit(fit::Args),
     /// Frequency response of a channel at an operating point.
     Bode(bode::Args),
     /// Sweep a parameter: equilibrium, natural frequencies and damping at each value.
@@ -258,6 +261,7 @@ pub fn run<C: Catalog>(cli: Cli, catalog: &C) -> Result<(), CliError> {
         Command::Simulate(a) => simulate::run(a, catalog),
         Command::Linearize(a) => linearize::run(a, catalog),
         Command::Sensitivity(a) => sensitivity::run(a, catalog),
+        Command::Fit(a) => fit::run(a, catalog),
         Command::Bode(a) => bode::run(a, catalog),
         Command::Sweep(a) => sweep::run(a, catalog),
         Command::Campbell(a) => campbell::run(a, catalog),

@@ -231,3 +231,59 @@ fn a_switching_model_is_refused_with_a_reason() {
         "{e}"
     );
 }
+
+/// `gearbox simulate --sensitivity k1,b1 --json`: the step metrics' sensitivities against
+/// central differences of the metrics of tight runs at `p·(1 ± 1e-3)`; the steady twist's
+/// against its closed form `∂(T_shaft/k1)/∂k1 = −twist/k1` (the shaft's torque at rest does
+/// not depend on its stiffness). Over 0.8 s (three maxima): the time of a late, small
+/// maximum is located on the solver's continuous output to ≈ its error over the curvature
+/// there, which a difference quotient of the metric amplifies; the first three carry ≥ 5 %
+/// of the first overshoot.
+#[test]
+fn simulate_reports_step_metric_sensitivities() {
+    use crate::common::{num, quiet_json};
+    let run = |extra: &[&str]| {
+        let mut args = vec![
+            "simulate",
+            "tiltrotor",
+            "--torque",
+            "30",
+            "--solver",
+            "stiff",
+            "--rtol",
+            "1e-10",
+            "--atol",
+            "1e-13",
+            "--t-end",
+            "0.8",
+            "--json",
+        ];
+        args.extend_from_slice(extra);
+        quiet_json(&args)
+    };
+    let v = run(&["--sensitivity", "k1,b1"]);
+    let sm = &v["sensitivity"]["metrics"];
+    let metric = |v: &serde_json::Value, name: &str| match name {
+        "steady_state" => num(&v["metrics"]["stepinfo"]["steady_state"]),
+        "max" => num(&v["metrics"]["period"]["peaks"]["max"]),
+        "t_max" => num(&v["metrics"]["period"]["peaks"]["t_max"]),
+        _ => num(&v["metrics"]["period"]["peaks"]["mean_period"]),
+    };
+    let y_ss = metric(&v, "steady_state");
+    let k1 = 1000.0;
+    let d = num(&sm["steady_state"]["k1"]);
+    assert!((d + y_ss / k1).abs() < 1e-9 * y_ss / k1, "∂y_ss/∂k1 = {d}");
+    for (param, value) in [("k1", k1), ("b1", 10.0)] {
+        let h = 1e-3 * value;
+        let up = run(&["--set", &format!("{param}={}", value + h)]);
+        let down = run(&["--set", &format!("{param}={}", value - h)]);
+        for name in ["steady_state", "max", "t_max", "mean_period"] {
+            let fd = (metric(&up, name) - metric(&down, name)) / (2.0 * h);
+            let exact = num(&sm[name][param]);
+            assert!(
+                (exact - fd).abs() <= 1e-4 * fd.abs() + 1e-9 * metric(&v, name).abs() / value,
+                "∂{name}/∂{param}: {exact:e} vs central difference {fd:e}"
+            );
+        }
+    }
+}

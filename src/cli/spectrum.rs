@@ -158,6 +158,7 @@ impl Args {
             csv: None,
             svg: None,
             metrics: Default::default(),
+            sensitivity: Vec::new(),
             json: false,
         }
     }

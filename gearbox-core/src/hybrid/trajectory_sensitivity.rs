@@ -387,8 +387,10 @@ pub struct MetricSensitivity {
     pub t_max: Vec<f64>,
     /// `d(y_max − y_ss)/dpₖ`.
     pub overshoot: Vec<f64>,
-    /// `d T/dpₖ` of the median spacing of the maxima (NaN below two maxima).
-    pub period: Vec<f64>,
+    /// `d T/dpₖ` of the mean spacing of the maxima, `(t_last − t_first)/(n − 1)` (NaN
+    /// below two maxima). Not of their median spacing, the step metrics' `period`: that
+    /// one is not differentiable, it changes pair where two spacings cross.
+    pub mean_period: Vec<f64>,
 }
 
 /// The steady state's sensitivities `∂x_eq/∂pₖ = −f_x⁻¹ ∂f/∂pₖ` at an equilibrium `x_eq` of
@@ -436,35 +438,21 @@ pub fn metric_sensitivity(
         None => (nan.clone(), nan.clone()),
     };
     let overshoot = max.iter().zip(&steady_state).map(|(a, b)| a - b).collect();
-    // The median spacing: the middle one, or the mean of the two middle ones.
-    let period = if maxima.len() < 2 {
-        nan
-    } else {
-        let mut spacings: Vec<(f64, Vec<f64>)> = maxima
-            .windows(2)
-            .map(|w| {
-                let (a, b) = (dt(&w[0].1), dt(&w[1].1));
-                (
-                    w[1].0 - w[0].0,
-                    b.iter().zip(&a).map(|(x, y)| x - y).collect(),
-                )
-            })
-            .collect();
-        spacings.sort_by(|a, b| a.0.total_cmp(&b.0));
-        let n = spacings.len();
-        if n % 2 == 1 {
-            spacings[n / 2].1.clone()
-        } else {
-            (0..np)
-                .map(|k| 0.5 * (spacings[n / 2 - 1].1[k] + spacings[n / 2].1[k]))
-                .collect()
+    // The mean spacing `(t_last − t_first)/(n − 1)`, smooth while the maxima persist; the
+    // median spacing is not (it changes pair where two spacings cross).
+    let period = match (maxima.first(), maxima.last()) {
+        (Some((_, a)), Some((_, b))) if maxima.len() >= 2 => {
+            let (da, db) = (dt(a), dt(b));
+            let n = (maxima.len() - 1) as f64;
+            db.iter().zip(&da).map(|(x, y)| (x - y) / n).collect()
         }
+        _ => nan,
     };
     MetricSensitivity {
         steady_state,
         max,
         t_max,
         overshoot,
-        period,
+        mean_period: period,
     }
 }

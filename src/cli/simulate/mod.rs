@@ -5,6 +5,7 @@ use nalgebra::SVector;
 use serde_json::json;
 
 mod metrics;
+mod sensitivity;
 
 use super::common::{self, ModelArgs};
 use super::{CliError, print_json};
@@ -77,6 +78,11 @@ pub struct Args {
     /// both.
     #[arg(long, value_enum, default_value = "accurate")]
     pub metrics: metrics::Which,
+    /// Also integrate the sensitivities of the states, the output and the step metrics to
+    /// these parameters, `a,b,…` (forward variational equations, stiff solver; `sensitivity`
+    /// in the JSON).
+    #[arg(long, value_delimiter = ',', value_name = "PARAMS")]
+    pub sensitivity: Vec<String>,
     /// Machine-readable output.
     #[arg(long)]
     pub json: bool,
@@ -431,6 +437,7 @@ impl VariantVisitor for Visit<'_> {
     type Output = Result<(), CliError>;
     fn visit<M: Model<N>, const N: usize>(self, m: M) -> Self::Output {
         let a = self.0;
+        let sens_params = sensitivity::indices::<M, N>(&a.sensitivity)?;
         let r = simulate(m, a)?;
         // Files first: an unwritable destination fails the command before anything prints.
         if let Some(path) = &a.csv {
@@ -447,6 +454,12 @@ impl VariantVisitor for Visit<'_> {
         let mx = metrics::compute(&m, &params, &r, &mt, &my);
         let st = r.traj.stats;
         let out_name = M::OUTPUTS[r.output];
+        let sens = if sens_params.is_empty() {
+            None
+        } else {
+            let p = gearbox::ParamSet::values(&params);
+            Some(sensitivity::compute(&m, &p, &sens_params, &r, &mx)?)
+        };
         if a.json {
             let events: Vec<_> = r
                 .traj
@@ -478,6 +491,7 @@ impl VariantVisitor for Visit<'_> {
                 "events": events,
                 "samples": samples,
                 "metrics": metrics::json(&mx, r.y_final),
+                "sensitivity": sens.as_ref().map(sensitivity::json),
                 "stats": {"steps": st.steps, "failed": st.rejected, "rhs_evals": st.rhs_evals, "jacobian_evals": st.jacobian_evals,
                           "lu_decompositions": st.lu_decompositions, "points": st.points, "segments": r.traj.segments.len()},
             });
@@ -527,6 +541,12 @@ impl VariantVisitor for Visit<'_> {
         outln!("  output {out_name}:");
         for line in metrics::lines(&mx, r.y_final, a.metrics) {
             outln!("    {line}");
+        }
+        if let Some(s) = &sens {
+            outln!("  sensitivities of the metrics of {out_name}:");
+            for line in sensitivity::lines(s) {
+                outln!("    {line}");
+            }
         }
         if let Some(x) = r.traj.x.last() {
             outln!("  final state:");

@@ -179,7 +179,12 @@ impl<M: Model<N>, const N: usize> Residuals for Problem<'_, M, N> {
                         ..RodasOptions::with_tolerances(self.opts.rtol, self.opts.atol)
                     },
                     scales: self.params.iter().map(|&j| p[j]).collect(),
-                    ..RodasSensitivityOptions::default()
+                    // The steps are the state's (the staggered choice): the Jacobian of a
+                    // fit steers the search and gives the covariance, for which the
+                    // accuracy the state's steps give it (order 4, the same steps) is
+                    // ample, and error control on the sensitivities would take 3–4 times
+                    // the steps (1840 against 516 for the tiltrotor's k1, b1).
+                    error_control: false,
                 };
                 let tf = *self.data.t.last().unwrap_or(&self.t0);
                 let s = simulate_sensitivity(

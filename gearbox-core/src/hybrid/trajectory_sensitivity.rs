@@ -65,12 +65,49 @@ impl<M: Model<N>, const N: usize> OdeSystem<N> for SensitivityPlant<'_, M> {
     }
 }
 
-/// `p` with parameter `j` seeded by `seed(1.0)` and the others constant.
+/// Most parameters held on the stack by [`with_seeded`] (more go to the heap).
+const STACK_PARAMS: usize = 48;
+
+/// Call `f` with `p` lifted to `D`, parameter `j` replaced by `seed`, and `u` lifted by
+/// `lift_u`, on the stack for up to [`STACK_PARAMS`] parameters: the sensitivity passes run
+/// a dozen times per step and parameter, where a heap allocation each would cost more than
+/// the small model's right-hand side itself.
+fn with_seeded<D: Copy + From<f64>, R>(
+    p: &[f64],
+    j: usize,
+    seed: D,
+    u: &[D],
+    f: impl FnOnce(&[D], &[D]) -> R,
+) -> R {
+    if p.len() <= STACK_PARAMS {
+        let mut buf = [D::from(0.0); STACK_PARAMS];
+        for (b, &v) in buf.iter_mut().zip(p) {
+            *b = D::from(v);
+        }
+        buf[j] = seed;
+        f(&buf[..p.len()], u)
+    } else {
+        let mut v: Vec<D> = p.iter().map(|&a| D::from(a)).collect();
+        v[j] = seed;
+        f(&v, u)
+    }
+}
+
+/// `p` with parameter `j` seeded by `seed` and the others constant.
 fn seeded<D: Copy + From<f64>>(p: &[f64], j: usize, seed: D) -> Vec<D> {
     p.iter()
         .enumerate()
         .map(|(i, &v)| if i == j { seed } else { D::from(v) })
         .collect()
+}
+
+/// The inputs lifted to `D` on the stack.
+fn lifted<D: Copy + From<f64>>(u: &[f64]) -> ([D; MAX_INPUTS], usize) {
+    let mut out = [D::from(0.0); MAX_INPUTS];
+    for (o, &v) in out.iter_mut().zip(u) {
+        *o = D::from(v);
+    }
+    (out, u.len().min(MAX_INPUTS))
 }
 
 impl<M: Model<N>, const N: usize> SensitivitySystem<N> for SensitivityPlant<'_, M> {
@@ -87,10 +124,12 @@ impl<M: Model<N>, const N: usize> SensitivitySystem<N> for SensitivityPlant<'_, 
     ) -> SVector<f64, N> {
         let j = self.params[k];
         let (u, n) = self.plant.u(t);
-        let pd = seeded(self.plant.p, j, Dual64::new(self.plant.p[j], 1.0));
+        let (ud, _) = lifted::<Dual64>(&u[..n]);
         let xd: [Dual64; N] = core::array::from_fn(|i| Dual64::new(x[i], s[i]));
-        let ud: Vec<Dual64> = u[..n].iter().map(|&v| Dual64::from(v)).collect();
-        let f = self.plant.model.rhs_in(&pd, &xd, &ud, &self.plant.mode);
+        let seed = Dual64::new(self.plant.p[j], 1.0);
+        let f = with_seeded(self.plant.p, j, seed, &ud[..n], |pd, ud| {
+            self.plant.model.rhs_in(pd, &xd, ud, &self.plant.mode)
+        });
         SVector::from(core::array::from_fn::<f64, N, _>(|i| f[i].eps))
     }
 
@@ -105,11 +144,13 @@ impl<M: Model<N>, const N: usize> SensitivitySystem<N> for SensitivityPlant<'_, 
         let j = self.params[k];
         let (u, n) = self.plant.u(t);
         let pj = self.plant.p[j];
-        let pd = seeded(self.plant.p, j, HyperDual64::new(pj, 1.0, 0.0, 0.0));
+        let (ud, _) = lifted::<HyperDual64>(&u[..n]);
         let xd: [HyperDual64; N] =
             core::array::from_fn(|i| HyperDual64::new(x[i], s[i], v[i], 0.0));
-        let ud: Vec<HyperDual64> = u[..n].iter().map(|&a| HyperDual64::from(a)).collect();
-        let f = self.plant.model.rhs_in(&pd, &xd, &ud, &self.plant.mode);
+        let seed = HyperDual64::new(pj, 1.0, 0.0, 0.0);
+        let f = with_seeded(self.plant.p, j, seed, &ud[..n], |pd, ud| {
+            self.plant.model.rhs_in(pd, &xd, ud, &self.plant.mode)
+        });
         SVector::from(core::array::from_fn::<f64, N, _>(|i| f[i].eps1eps2))
     }
 

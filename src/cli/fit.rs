@@ -202,7 +202,7 @@ impl VariantVisitor for Visit<'_> {
             write_file(path, svg::<M, N>(&c, &data, output)?.as_bytes())?;
         }
         if let Some(path) = &a.csv {
-            let mut text = format!("t [s],measured,fitted,residual\n");
+            let mut text = "t [s],measured,fitted,residual\n".to_string();
             for i in 0..data.t.len() {
                 text.push_str(&format!(
                     "{},{},{},{}\n",
@@ -271,11 +271,11 @@ impl VariantVisitor for Visit<'_> {
             outln!("  rms residual {:.4e}, σ̂ {:.4e}", f.rms, f.sigma2.sqrt());
             if params.len() > 1 {
                 outln!("  correlation:");
-                for r in 0..params.len() {
+                for (r, name) in names.iter().enumerate() {
                     let row: Vec<String> = (0..params.len())
                         .map(|s| format!("{:>8.4}", f.correlation[(r, s)]))
                         .collect();
-                    outln!("    {:<10} {}", names[r], row.join(" "));
+                    outln!("    {name:<10} {}", row.join(" "));
                 }
             }
             for w in &warnings {

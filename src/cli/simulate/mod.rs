@@ -458,7 +458,14 @@ impl VariantVisitor for Visit<'_> {
             None
         } else {
             let p = gearbox::ParamSet::values(&params);
-            Some(sensitivity::compute(&m, &p, &sens_params, &r, &mx)?)
+            Some(sensitivity::compute(
+                &m,
+                &p,
+                &sens_params,
+                &r,
+                &mx,
+                a.from_equilibrium,
+            )?)
         };
         if a.json {
             let events: Vec<_> = r

@@ -59,6 +59,7 @@ pub fn compute<M: Model<N>, const N: usize>(
     params: &[usize],
     r: &Run<N>,
     mx: &Metrics,
+    from_equilibrium: bool,
 ) -> Result<Sensitivities, CliError> {
     let (t, _) = strictly_increasing(&r.traj.t, &r.y);
     let maxima: Vec<f64> = mx
@@ -84,7 +85,18 @@ pub fn compute<M: Model<N>, const N: usize>(
     let failed = |e: &dyn std::fmt::Display| {
         CliError::Failed(format!("{} / {}: sensitivities: {e}", M::TRAIN, M::VARIANT))
     };
-    let s = simulate_sensitivity(m, p, &r.signals, t0, tf, x0, None, params, &opts)
+    // A run from the equilibrium starts where the parameters put it: s(t0) = ∂x_eq/∂p.
+    let s0 = if from_equilibrium {
+        let u0: Vec<f64> = r.signals.iter().map(|sig| sig.value(t0)).collect();
+        Some(
+            equilibrium_sensitivity(m, p, &u0, params, &x0).ok_or_else(|| {
+                failed(&"the Jacobian is singular at the initial equilibrium (no ∂x_eq/∂p)")
+            })?,
+        )
+    } else {
+        None
+    };
+    let s = simulate_sensitivity(m, p, &r.signals, t0, tf, x0, s0, params, &opts)
         .map_err(|e| failed(&e))?;
     let at = |tk: f64| times.binary_search_by(|v| v.total_cmp(&tk)).ok();
     let np = params.len();

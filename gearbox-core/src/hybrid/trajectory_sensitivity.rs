@@ -50,7 +50,37 @@ pub struct SensitivityPlant<'a, M> {
     pub plant: SignalPlant<'a, M>,
     /// The parameters whose sensitivities are integrated (indices in declaration order).
     pub params: &'a [usize],
+    /// Per fitted parameter, the parameter vector lifted with that one seeded (`ε`, `ε₁`):
+    /// built once, since the passes run a dozen times per step and parameter.
+    dual_p: Vec<Vec<Dual64>>,
+    hyper_p: Vec<Vec<HyperDual64>>,
 }
+
+impl<'a, M> SensitivityPlant<'a, M> {
+    /// The plant for the parameters `params` (indices, each below `plant.p.len()`).
+    pub fn new(plant: SignalPlant<'a, M>, params: &'a [usize]) -> Self {
+        let p = plant.p;
+        let dual_p = params
+            .iter()
+            .map(|&j| seeded(p, j, Dual64::new(p[j], 1.0)))
+            .collect();
+        let hyper_p = params
+            .iter()
+            .map(|&j| seeded(p, j, HyperDual64::new(p[j], 1.0, 0.0, 0.0)))
+            .collect();
+        Self {
+            plant,
+            params,
+            dual_p,
+            hyper_p,
+        }
+    }
+}
+
+/// Up to this many states the block `∂gₖ/∂x` is formed once per step (one hyper-dual pass
+/// per state) and multiplied with each of the six stage vectors; above, each product is
+/// one pass.
+const DENSE_BLOCK_MAX: usize = 5;
 
 impl<M: Model<N>, const N: usize> OdeSystem<N> for SensitivityPlant<'_, M> {
     #[inline]
@@ -65,34 +95,6 @@ impl<M: Model<N>, const N: usize> OdeSystem<N> for SensitivityPlant<'_, M> {
     }
 }
 
-/// Most parameters held on the stack by [`with_seeded`] (more go to the heap).
-const STACK_PARAMS: usize = 48;
-
-/// Call `f` with `p` lifted to `D`, parameter `j` replaced by `seed`, and `u` lifted by
-/// `lift_u`, on the stack for up to [`STACK_PARAMS`] parameters: the sensitivity passes run
-/// a dozen times per step and parameter, where a heap allocation each would cost more than
-/// the small model's right-hand side itself.
-fn with_seeded<D: Copy + From<f64>, R>(
-    p: &[f64],
-    j: usize,
-    seed: D,
-    u: &[D],
-    f: impl FnOnce(&[D], &[D]) -> R,
-) -> R {
-    if p.len() <= STACK_PARAMS {
-        let mut buf = [D::from(0.0); STACK_PARAMS];
-        for (b, &v) in buf.iter_mut().zip(p) {
-            *b = D::from(v);
-        }
-        buf[j] = seed;
-        f(&buf[..p.len()], u)
-    } else {
-        let mut v: Vec<D> = p.iter().map(|&a| D::from(a)).collect();
-        v[j] = seed;
-        f(&v, u)
-    }
-}
-
 /// `p` with parameter `j` seeded by `seed` and the others constant.
 fn seeded<D: Copy + From<f64>>(p: &[f64], j: usize, seed: D) -> Vec<D> {
     p.iter()
@@ -102,12 +104,29 @@ fn seeded<D: Copy + From<f64>>(p: &[f64], j: usize, seed: D) -> Vec<D> {
 }
 
 /// The inputs lifted to `D` on the stack.
-fn lifted<D: Copy + From<f64>>(u: &[f64]) -> ([D; MAX_INPUTS], usize) {
+fn lifted<D: Copy + From<f64>>(u: &[f64]) -> [D; MAX_INPUTS] {
     let mut out = [D::from(0.0); MAX_INPUTS];
     for (o, &v) in out.iter_mut().zip(u) {
         *o = D::from(v);
     }
-    (out, u.len().min(MAX_INPUTS))
+    out
+}
+
+/// `f` on hyper-duals at `x + ε₁ s + ε₂ v` with parameter `k` seeded in `ε₁`.
+fn hyper_pass<M: Model<N>, const N: usize>(
+    this: &SensitivityPlant<'_, M>,
+    t: f64,
+    x: &SVector<f64, N>,
+    k: usize,
+    s: &SVector<f64, N>,
+    v: &SVector<f64, N>,
+) -> [HyperDual64; N] {
+    let (u, n) = this.plant.u(t);
+    let ud = lifted::<HyperDual64>(&u[..n]);
+    let xd: [HyperDual64; N] = core::array::from_fn(|i| HyperDual64::new(x[i], s[i], v[i], 0.0));
+    this.plant
+        .model
+        .rhs_in(&this.hyper_p[k], &xd, &ud[..n], &this.plant.mode)
 }
 
 impl<M: Model<N>, const N: usize> SensitivitySystem<N> for SensitivityPlant<'_, M> {
@@ -122,14 +141,13 @@ impl<M: Model<N>, const N: usize> SensitivitySystem<N> for SensitivityPlant<'_, 
         k: usize,
         s: &SVector<f64, N>,
     ) -> SVector<f64, N> {
-        let j = self.params[k];
         let (u, n) = self.plant.u(t);
-        let (ud, _) = lifted::<Dual64>(&u[..n]);
+        let ud = lifted::<Dual64>(&u[..n]);
         let xd: [Dual64; N] = core::array::from_fn(|i| Dual64::new(x[i], s[i]));
-        let seed = Dual64::new(self.plant.p[j], 1.0);
-        let f = with_seeded(self.plant.p, j, seed, &ud[..n], |pd, ud| {
-            self.plant.model.rhs_in(pd, &xd, ud, &self.plant.mode)
-        });
+        let f = self
+            .plant
+            .model
+            .rhs_in(&self.dual_p[k], &xd, &ud[..n], &self.plant.mode);
         SVector::from(core::array::from_fn::<f64, N, _>(|i| f[i].eps))
     }
 
@@ -141,17 +159,30 @@ impl<M: Model<N>, const N: usize> SensitivitySystem<N> for SensitivityPlant<'_, 
         s: &SVector<f64, N>,
         v: &SVector<f64, N>,
     ) -> SVector<f64, N> {
-        let j = self.params[k];
-        let (u, n) = self.plant.u(t);
-        let pj = self.plant.p[j];
-        let (ud, _) = lifted::<HyperDual64>(&u[..n]);
-        let xd: [HyperDual64; N] =
-            core::array::from_fn(|i| HyperDual64::new(x[i], s[i], v[i], 0.0));
-        let seed = HyperDual64::new(pj, 1.0, 0.0, 0.0);
-        let f = with_seeded(self.plant.p, j, seed, &ud[..n], |pd, ud| {
-            self.plant.model.rhs_in(pd, &xd, ud, &self.plant.mode)
-        });
+        let f = hyper_pass(self, t, x, k, s, v);
         SVector::from(core::array::from_fn::<f64, N, _>(|i| f[i].eps1eps2))
+    }
+
+    fn sensitivity_jacobian(
+        &self,
+        t: f64,
+        x: &SVector<f64, N>,
+        k: usize,
+        s: &SVector<f64, N>,
+    ) -> Option<SMatrix<f64, N, N>> {
+        if N > DENSE_BLOCK_MAX {
+            return None;
+        }
+        let mut h = SMatrix::<f64, N, N>::zeros();
+        for c in 0..N {
+            let mut e = SVector::<f64, N>::zeros();
+            e[c] = 1.0;
+            let f = hyper_pass(self, t, x, k, s, &e);
+            for r in 0..N {
+                h[(r, c)] = f[r].eps1eps2;
+            }
+        }
+        Some(h)
     }
 
     fn sensitivity_time_derivative(
@@ -164,10 +195,7 @@ impl<M: Model<N>, const N: usize> SensitivitySystem<N> for SensitivityPlant<'_, 
         if self.plant.inputs.iter().all(Signal::is_constant) {
             return Some(SVector::zeros());
         }
-        let j = self.params[k];
         let n = self.plant.inputs.len().min(MAX_INPUTS);
-        let pj = self.plant.p[j];
-        let pd = seeded(self.plant.p, j, HyperDual64::new(pj, 1.0, 0.0, 0.0));
         let xd: [HyperDual64; N] = core::array::from_fn(|i| HyperDual64::new(x[i], s[i], 0.0, 0.0));
         let ud: Vec<HyperDual64> = self.plant.inputs[..n]
             .iter()
@@ -176,7 +204,10 @@ impl<M: Model<N>, const N: usize> SensitivitySystem<N> for SensitivityPlant<'_, 
                 HyperDual64::new(v, 0.0, d, 0.0)
             })
             .collect();
-        let f = self.plant.model.rhs_in(&pd, &xd, &ud, &self.plant.mode);
+        let f = self
+            .plant
+            .model
+            .rhs_in(&self.hyper_p[k], &xd, &ud, &self.plant.mode);
         Some(SVector::from(core::array::from_fn::<f64, N, _>(|i| {
             f[i].eps1eps2
         })))
@@ -259,15 +290,15 @@ pub fn simulate_sensitivity<M: Model<N>, const N: usize>(
     breaks.sort_by(f64::total_cmp);
     breaks.dedup();
     breaks.push(tf);
-    let sys = SensitivityPlant {
-        plant: SignalPlant {
+    let sys = SensitivityPlant::new(
+        SignalPlant {
             model,
             p,
             inputs,
             mode: SwitchMode::new(0),
         },
         params,
-    };
+    );
     let mut out = SensitivityTrajectory {
         params: params.to_vec(),
         t: Vec::new(),
@@ -373,15 +404,15 @@ pub fn point_sensitivity<M: Model<N>, const N: usize>(
     x: &SVector<f64, N>,
     s: &[SVector<f64, N>],
 ) -> PointSensitivity {
-    let plant = SensitivityPlant {
-        plant: SignalPlant {
+    let plant = SensitivityPlant::new(
+        SignalPlant {
             model,
             p,
             inputs,
             mode: SwitchMode::new(0),
         },
         params,
-    };
+    );
     let f = plant.rhs(t, x);
     let (y, dy) = output_sensitivity(model, p, params, index, x, s);
     let yd = {
@@ -444,15 +475,15 @@ pub fn equilibrium_sensitivity<M: Model<N>, const N: usize>(
     x_eq: &SVector<f64, N>,
 ) -> Option<Vec<SVector<f64, N>>> {
     let signals: Vec<Signal> = u.iter().map(|&v| Signal::Constant(v)).collect();
-    let plant = SensitivityPlant {
-        plant: SignalPlant {
+    let plant = SensitivityPlant::new(
+        SignalPlant {
             model,
             p,
             inputs: &signals,
             mode: SwitchMode::new(0),
         },
         params,
-    };
+    );
     let a = plant.jacobian(0.0, x_eq);
     let lu = DMatrix::from_column_slice(N, N, a.as_slice()).lu();
     (0..params.len())

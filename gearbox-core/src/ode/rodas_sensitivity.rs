@@ -76,6 +76,18 @@ pub trait SensitivitySystem<const N: usize>: OdeSystem<N> {
         s: &SVector<f64, N>,
         v: &SVector<f64, N>,
     ) -> SVector<f64, N>;
+    /// The whole block `∂gₖ/∂x (t, x, s)`, if the system prefers to form it once per step
+    /// (cheaper than six products for a small system). Default `None`: the products.
+    fn sensitivity_jacobian(
+        &self,
+        t: f64,
+        x: &SVector<f64, N>,
+        k: usize,
+        s: &SVector<f64, N>,
+    ) -> Option<SMatrix<f64, N, N>> {
+        let _ = (t, x, k, s);
+        None
+    }
     /// `∂gₖ/∂t (t, x, s)`, if known (`None`: a forward difference, one evaluation of `gₖ`).
     fn sensitivity_time_derivative(
         &self,
@@ -169,9 +181,12 @@ fn stages<S: SensitivitySystem<N>, const N: usize>(
     let ys = stage_points(y, &x);
     let s = (0..a.s.len())
         .map(|k| {
-            let hu: [SVector<f64, N>; 6] = core::array::from_fn(|i| {
-                sys.sensitivity_jacobian_product(t, y, k, &a.s[k], &stage_u(&x, i))
-            });
+            let hu: [SVector<f64, N>; 6] = match sys.sensitivity_jacobian(t, y, k, &a.s[k]) {
+                Some(h) => core::array::from_fn(|i| h * stage_u(&x, i)),
+                None => core::array::from_fn(|i| {
+                    sys.sensitivity_jacobian_product(t, y, k, &a.s[k], &stage_u(&x, i))
+                }),
+            };
             stages_of(
                 |i, tt, z: &SVector<f64, N>| sys.sensitivity_rhs(tt, &ys[i], k, z),
                 &a.g0[k],

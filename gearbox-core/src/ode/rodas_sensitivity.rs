@@ -354,7 +354,7 @@ fn sensitivity_terms<S: SensitivitySystem<N>, const N: usize>(
 /// `(x0, s0)` at `t0` to `tf` with Rodas4 on the augmented system (see the module docs).
 ///
 /// # Errors
-/// As [`rodas`](super::rodas::rodas); also [`SolveError::InvalidInput`] when `s0` does not
+/// As [`rodas`]; also [`SolveError::InvalidInput`] when `s0` does not
 /// hold one vector per parameter or `scales` has the wrong length, and
 /// [`SolveError::NonFinite`] when a sensitivity becomes non-finite.
 pub fn rodas_sensitivity<S: SensitivitySystem<N>, const N: usize>(

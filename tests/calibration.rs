@@ -169,3 +169,124 @@ fn exact_and_central_difference_gradients_reach_the_same_estimate_with_fewer_sim
         fd.simulations
     );
 }
+
+/// `gearbox fit` on a data file: the JSON estimates agree with the library's fit of the same
+/// data, the SVG and CSV are written, and the intervals contain the truth.
+#[test]
+fn fit_command_reports_estimates_intervals_and_files() {
+    use crate::common::{gearbox, num, quiet_json, temp_dir};
+    let dir = temp_dir("fit");
+    let data = noisy_step(5, 6e-4);
+    let mut text = String::from("t [s],twist [rad]\n");
+    for (t, y) in data.t.iter().zip(&data.y) {
+        text.push_str(&format!("{t},{y}\n"));
+    }
+    let file = dir.join("step.csv");
+    std::fs::write(&file, text).unwrap();
+    let (svg, csv) = (dir.join("fit.svg"), dir.join("fit.csv"));
+    let f = file.to_str().unwrap();
+    let v = quiet_json(&[
+        "fit",
+        "tiltrotor",
+        "--torque",
+        "30",
+        "--data",
+        f,
+        "--output",
+        "twist",
+        "--params",
+        "k1,b1",
+        "--set",
+        "k1=600",
+        "--set",
+        "b1=20",
+        "--json",
+        "--svg",
+        svg.to_str().unwrap(),
+        "--csv",
+        csv.to_str().unwrap(),
+    ]);
+    assert_eq!(v["success"], true);
+    assert_eq!(v["samples"], 300);
+    let truth = [1000.0, 10.0];
+    for (k, name) in ["k1", "b1"].iter().enumerate() {
+        let p = &v["params"][k];
+        assert_eq!(p["name"], *name);
+        let (lo, hi) = (num(&p["ci95"][0]), num(&p["ci95"][1]));
+        assert!(lo < truth[k] && truth[k] < hi, "{name}: [{lo}, {hi}]");
+        assert!(num(&p["std_error"]) > 0.0);
+    }
+    let rho = num(&v["correlation"][0][1]);
+    assert!(rho.abs() < 1.0 && (rho - num(&v["correlation"][1][0])).abs() < 1e-12);
+    assert!(std::fs::read_to_string(&svg).unwrap().contains("<svg"));
+    assert_eq!(std::fs::read_to_string(&csv).unwrap().lines().count(), 301);
+    // A parameter the data cannot see: the results are printed, flagged, and the status is 1.
+    let (code, out, err) = gearbox(&[
+        "fit",
+        "tiltrotor",
+        "--torque",
+        "30",
+        "--data",
+        f,
+        "--output",
+        "twist",
+        "--params",
+        "k1,k_mesh",
+        "--json",
+    ]);
+    assert_eq!(code, 1, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(v["identifiable"], false);
+    assert!(v["params"][1]["std_error"].is_null());
+    assert!(err.contains("k_mesh") && err.lines().count() == 1, "{err}");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn fit_command_refuses_bad_arguments_in_one_line() {
+    use crate::common::{fails, temp_dir};
+    let dir = temp_dir("fit-bad");
+    let good = dir.join("good.csv");
+    std::fs::write(&good, "t,y\n0.1,0.01\n0.2,0.02\n0.3,0.025\n").unwrap();
+    let bad = dir.join("bad.csv");
+    std::fs::write(&bad, "t,y\n0.1,0.01\n0.2,abc\n").unwrap();
+    let g = good.to_str().unwrap();
+    let base = |data: &str, params: &str| {
+        vec![
+            "fit".to_string(),
+            "tiltrotor".into(),
+            "--torque".into(),
+            "30".into(),
+            "--data".into(),
+            data.into(),
+            "--output".into(),
+            "twist".into(),
+            "--params".into(),
+            params.into(),
+        ]
+    };
+    let run = |args: Vec<String>, needle: &str| {
+        let a: Vec<&str> = args.iter().map(String::as_str).collect();
+        let err = fails(&a, 2);
+        assert!(err.contains(needle), "{err}");
+    };
+    run(base(bad.to_str().unwrap(), "k1"), "bad.csv:3");
+    run(
+        base(dir.join("none.csv").to_str().unwrap(), "k1"),
+        "none.csv",
+    );
+    run(base(g, "k9"), "k9");
+    run(base(g, "k1,k1"), "twice");
+    let mut a = base(g, "k1");
+    a[7] = "speed".into();
+    run(a, "speed");
+    let mut a = base(g, "k1");
+    a.extend(["--bound".into(), "b1=1..2".into()]);
+    run(a, "not one of the fitted");
+    let mut a = base(g, "k1");
+    a.extend(["--bound".into(), "k1=5..2".into()]);
+    run(a, "A < B");
+    // Three samples cannot determine four parameters.
+    run(base(g, "k1,b1,j1,j3"), "4");
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -192,11 +192,20 @@ impl VariantVisitor for Visit<'_> {
             &transforms,
             &opts,
         )
-        .map_err(|e| match e {
-            gearbox::CalibrationError::Fit(f) => {
-                CliError::Failed(format!("{} / {}: {f}", M::TRAIN, M::VARIANT))
+        .map_err(|e| {
+            use gearbox::{CalibrationError, FitError};
+            let text = format!("{} / {}: {e}", M::TRAIN, M::VARIANT);
+            match e {
+                // What the search could not do from a usable start: a computation failed.
+                CalibrationError::Fit(
+                    FitError::StartEvaluation { .. }
+                    | FitError::NonFiniteStartResiduals { .. }
+                    | FitError::Shape { .. }
+                    | FitError::SvdFailed { .. },
+                ) => CliError::Failed(text),
+                // Everything else is the arguments or the data.
+                _ => CliError::Usage(text),
             }
-            other => CliError::Usage(format!("{} / {}: {other}", M::TRAIN, M::VARIANT)),
         })?;
         if let Some(path) = &a.svg {
             write_file(path, svg::<M, N>(&c, &data, output)?.as_bytes())?;

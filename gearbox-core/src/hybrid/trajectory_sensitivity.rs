@@ -77,6 +77,21 @@ impl<'a, M> SensitivityPlant<'a, M> {
     }
 }
 
+impl<'a, M> SensitivityPlant<'a, M> {
+    /// The plant of a model without switching elements (its one mode).
+    pub fn smooth(model: &'a M, p: &'a [f64], inputs: &'a [Signal], params: &'a [usize]) -> Self {
+        Self::new(
+            SignalPlant {
+                model,
+                p,
+                inputs,
+                mode: SwitchMode::new(0),
+            },
+            params,
+        )
+    }
+}
+
 /// Up to this many states the block `∂gₖ/∂x` is formed once per step (one hyper-dual pass
 /// per state) and multiplied with each of the six stage vectors; above, each product is
 /// one pass.
@@ -290,15 +305,7 @@ pub fn simulate_sensitivity<M: Model<N>, const N: usize>(
     breaks.sort_by(f64::total_cmp);
     breaks.dedup();
     breaks.push(tf);
-    let sys = SensitivityPlant::new(
-        SignalPlant {
-            model,
-            p,
-            inputs,
-            mode: SwitchMode::new(0),
-        },
-        params,
-    );
+    let sys = SensitivityPlant::smooth(model, p, inputs, params);
     let mut out = SensitivityTrajectory {
         params: params.to_vec(),
         t: Vec::new(),
@@ -404,15 +411,7 @@ pub fn point_sensitivity<M: Model<N>, const N: usize>(
     x: &SVector<f64, N>,
     s: &[SVector<f64, N>],
 ) -> PointSensitivity {
-    let plant = SensitivityPlant::new(
-        SignalPlant {
-            model,
-            p,
-            inputs,
-            mode: SwitchMode::new(0),
-        },
-        params,
-    );
+    let plant = SensitivityPlant::smooth(model, p, inputs, params);
     let f = plant.rhs(t, x);
     let (y, dy) = output_sensitivity(model, p, params, index, x, s);
     let yd = {
@@ -475,15 +474,7 @@ pub fn equilibrium_sensitivity<M: Model<N>, const N: usize>(
     x_eq: &SVector<f64, N>,
 ) -> Option<Vec<SVector<f64, N>>> {
     let signals: Vec<Signal> = u.iter().map(|&v| Signal::Constant(v)).collect();
-    let plant = SensitivityPlant::new(
-        SignalPlant {
-            model,
-            p,
-            inputs: &signals,
-            mode: SwitchMode::new(0),
-        },
-        params,
-    );
+    let plant = SensitivityPlant::smooth(model, p, &signals, params);
     let a = plant.jacobian(0.0, x_eq);
     let lu = DMatrix::from_column_slice(N, N, a.as_slice()).lu();
     (0..params.len())

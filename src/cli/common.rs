@@ -315,3 +315,35 @@ pub fn bounded(
         )))
     }
 }
+
+/// A number for the JSON: `null` where it is not finite (an undetermined parameter's
+/// standard error, a repeated mode's derivatives).
+pub fn json_num(v: f64) -> serde_json::Value {
+    if v.is_finite() {
+        serde_json::json!(v)
+    } else {
+        serde_json::Value::Null
+    }
+}
+
+/// The parameter indices of a list flag (`--params a,b`, `--sensitivity a,b`), each named
+/// once.
+pub fn param_indices<M: Model<N>, const N: usize>(
+    flag: &str,
+    names: &[String],
+) -> Result<Vec<usize>, CliError> {
+    use gearbox::ParamSet;
+    let mut out = Vec::with_capacity(names.len());
+    for n in names {
+        let j =
+            M::Params::index_of(n.trim()).map_err(|e| CliError::Usage(format!("{flag}: {e}")))?;
+        if out.contains(&j) {
+            return Err(CliError::Usage(format!(
+                "{flag}: `{}` is given twice",
+                n.trim()
+            )));
+        }
+        out.push(j);
+    }
+    Ok(out)
+}

@@ -6,9 +6,9 @@
 
 use std::path::PathBuf;
 
-use serde_json::{Value, json};
+use serde_json::json;
 
-use super::common::{self, ModelArgs, check_writable, write_file};
+use super::common::{self, ModelArgs, check_writable, json_num as num, write_file};
 use super::{CliError, print_json};
 use gearbox::plot::{LINE_CHART_SIZE, LineChart, Series, line_chart};
 use gearbox::signal::Table;
@@ -103,10 +103,6 @@ fn transforms<M: Model<N>, const N: usize>(
     Ok(t)
 }
 
-fn num(v: f64) -> Value {
-    if v.is_finite() { json!(v) } else { Value::Null }
-}
-
 fn svg<M: Model<N>, const N: usize>(
     c: &Calibration,
     data: &Measurement,
@@ -151,18 +147,7 @@ impl VariantVisitor for Visit<'_> {
         let signals = common::signals::<M, N>(&a.model, a.torque, "--torque")?;
         let output = common::output(&m, Some(&a.output))?;
         let info = <M::Params as ParamSet>::INFO;
-        let mut params = Vec::new();
-        for n in &a.params {
-            let j = M::Params::index_of(n.trim())
-                .map_err(|e| CliError::Usage(format!("--params: {e}")))?;
-            if params.contains(&j) {
-                return Err(CliError::Usage(format!(
-                    "--params: `{}` is given twice",
-                    n.trim()
-                )));
-            }
-            params.push(j);
-        }
+        let params = common::param_indices::<M, N>("--params", &a.params)?;
         let transforms = transforms::<M, N>(a, &params, &p0)?;
         for p in [&a.svg, &a.csv].into_iter().flatten() {
             check_writable("--svg/--csv", p)?;

@@ -8,7 +8,7 @@ use std::path::PathBuf;
 
 use serde_json::{Value, json};
 
-use super::common::{self, ModelArgs, check_writable, write_file};
+use super::common::{self, ModelArgs, check_writable, json_num as num, write_file};
 use super::{CliError, print_json};
 use gearbox::plot::{BAR_CHART_SIZE, bar_chart};
 use gearbox::{
@@ -35,11 +35,6 @@ pub struct Args {
     /// Write a bar chart of the dominant mode's elasticities (SVG).
     #[arg(long, value_name = "FILE")]
     pub svg: Option<PathBuf>,
-}
-
-/// A number for the JSON: `null` for NaN (a repeated mode's derivatives).
-fn num(v: f64) -> Value {
-    if v.is_finite() { json!(v) } else { Value::Null }
 }
 
 fn by_param(names: &[&str], v: &[f64]) -> BTreeMap<String, Value> {

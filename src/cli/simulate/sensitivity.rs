@@ -16,6 +16,7 @@ use serde_json::{Value, json};
 use super::metrics::Metrics;
 use super::{Run, strictly_increasing};
 use crate::cli::CliError;
+use crate::cli::common::json_num as num;
 
 /// What `--sensitivity` adds: per parameter, the output's and the states' sensitivities at
 /// the run's (strictly increasing) output times, and the metrics'.
@@ -31,18 +32,7 @@ pub struct Sensitivities {
 
 /// The parameter indices of `--sensitivity a,b`.
 pub fn indices<M: Model<N>, const N: usize>(names: &[String]) -> Result<Vec<usize>, CliError> {
-    let mut out = Vec::new();
-    for n in names {
-        let j = M::Params::index_of(n.trim())
-            .map_err(|e| CliError::Usage(format!("--sensitivity: {e}")))?;
-        if out.contains(&j) {
-            return Err(CliError::Usage(format!(
-                "--sensitivity: `{}` is given twice",
-                n.trim()
-            )));
-        }
-        out.push(j);
-    }
+    let out = crate::cli::common::param_indices::<M, N>("--sensitivity", names)?;
     if !M::SWITCHES.is_empty() && !out.is_empty() {
         return Err(CliError::Usage(format!(
             "--sensitivity: {} / {} has switching elements, whose events make the sensitivities jump (not implemented)",
@@ -144,10 +134,6 @@ pub fn compute<M: Model<N>, const N: usize>(
         dx,
         metrics,
     })
-}
-
-fn num(v: f64) -> Value {
-    if v.is_finite() { json!(v) } else { Value::Null }
 }
 
 fn by_name(names: &[String], v: &[f64]) -> BTreeMap<String, Value> {

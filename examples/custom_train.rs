@@ -3,9 +3,9 @@
 //! derivation, switches the mesh to compliant, and simulates, linearises, takes the Bode
 //! plot and sweeps a parameter.
 //!
-//! `cargo run --example custom_train` (run by CI). Given arguments, the program is the
+//! `cargo run --release --example custom_train` (run by CI). Given arguments, the program is the
 //! `gearbox` command for its own train instead (`gearbox::cli::main` over its catalog):
-//! `cargo run --example custom_train -- simulate drive --variant compliant --solver stiff`.
+//! `cargo run --release --example custom_train -- simulate drive --variant compliant --solver stiff`.
 
 use gearbox::nalgebra::SVector;
 use gearbox::{

@@ -238,15 +238,15 @@ fn the_readme_worked_example_is_the_one_ci_runs() {
         README.contains(decl.trim_end()),
         "README's declaration differs from examples/custom_train.rs"
     );
-    assert!(CI.contains("cargo run --example custom_train"));
+    assert!(CI.contains("cargo run --release --example custom_train"));
 }
 
 #[test]
 fn the_readme_cargo_commands_are_in_ci() {
     for cmd in [
-        "cargo test --workspace",
+        "cargo test --workspace --release",
         "cargo run --release -- report",
-        "cargo run --example custom_train",
+        "cargo run --release --example custom_train",
     ] {
         assert!(README.contains(cmd), "README lacks {cmd}");
         assert!(CI.contains(cmd), ".ci/run does not run {cmd}");

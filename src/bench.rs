@@ -203,7 +203,10 @@ struct ShaftNames {
 }
 
 const SHAFT200: ShaftNames = ShaftNames {
-    rhs: ("rhs_shaft200", "one f64 right-hand side of shaft200 (a 200-lump chain, 403 states)"),
+    rhs: (
+        "rhs_shaft200",
+        "one f64 right-hand side of shaft200 (a 200-lump chain, 403 states)",
+    ),
     jacobian: (
         "jacobian_shaft200",
         "the exact sparse Jacobian of shaft200 (its pattern coloured: one dual pass)",

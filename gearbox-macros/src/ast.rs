@@ -34,6 +34,7 @@ pub mod kw {
     syn::custom_keyword!(clutch);
     syn::custom_keyword!(brake);
     syn::custom_keyword!(freewheel);
+    syn::custom_keyword!(governor);
 }
 
 /// The whole macro input: `$crate; <docs> <vis> train NAME { items }`.
@@ -210,6 +211,14 @@ pub struct Switch {
     pub fields: Option<Fields>,
 }
 
+/// `governor NAME: BODY { reference: R, kp: KP, ki: KI, … }`: a PI(D) speed controller
+/// that sets a torque on `BODY` (resolved in `resolve/governors.rs`).
+pub struct Governor {
+    pub name: Ident,
+    pub body: Ident,
+    pub fields: Fields,
+}
+
 pub struct Friction {
     pub kw: Span,
     pub name: Option<Ident>,
@@ -252,6 +261,7 @@ pub enum Item {
     Variant(VariantDecl),
     Set(GearSet),
     Switch(Switch),
+    Governor(Governor),
     /// Replaced by bodies and shafts right after parsing (`chain::unroll`).
     Chain(Chain),
 }

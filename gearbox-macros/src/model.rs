@@ -261,6 +261,32 @@ pub struct SwitchElem {
     pub holding: Option<UserLaw>,
 }
 
+/// A speed governor: a PI controller (with an optional filtered derivative, output limits
+/// and back-calculation anti-windup) that sets a torque on `body` from the speed of `sensor`
+/// and a reference; the applied torque is scaled by an availability (see `grammar.md`,
+/// *Governors*).
+pub struct Governor {
+    pub name: String,
+    /// The body the torque acts on.
+    pub body: usize,
+    /// The body whose speed is measured.
+    pub sensor: usize,
+    /// The reference speed (rad/s): an expression of the parameters and inputs.
+    pub reference: UserLaw,
+    /// Gains (values): proportional (N·m·s/rad), integral (N·m/rad), derivative (N·m·s²/rad).
+    pub kp: usize,
+    pub ki: usize,
+    /// The derivative: its gain and its filter time constant (s); adds the filter's state.
+    pub derivative: Option<(usize, usize)>,
+    /// Output limits (N·m).
+    pub min: Option<usize>,
+    pub max: Option<usize>,
+    /// The anti-windup tracking time constant (s); `None`: `kp/ki`.
+    pub tracking: Option<usize>,
+    /// The availability (1 = the full torque): an expression of the parameters and inputs.
+    pub availability: Option<UserLaw>,
+}
+
 /// A term of an output: coefficient × angle/speed/deflection.
 pub enum Target {
     Angle(usize),
@@ -313,6 +339,8 @@ pub struct Train {
     pub torques: Vec<Torque>,
     /// Clutches, brakes and freewheels, in declaration order: in every variant.
     pub switches: Vec<SwitchElem>,
+    /// Speed governors, in declaration order: in every variant.
+    pub governors: Vec<Governor>,
     pub outputs: Vec<Output>,
     pub decls: Vec<VariantDecl>,
     pub directions: Vec<Direction>,

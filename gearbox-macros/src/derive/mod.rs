@@ -40,6 +40,10 @@ pub enum State {
     Deflection(usize),
     /// Mesh phase of active element `e` (a compliant mesh with an excitation).
     Phase(usize),
+    /// The integral torque of governor `g` (N·m).
+    Integral(usize),
+    /// The filtered measured speed of governor `g`'s derivative (rad/s).
+    Filter(usize),
 }
 
 /// How a spring's deflection is known.
@@ -109,6 +113,8 @@ pub enum OutputExpr {
 pub enum ForceRef {
     Element(usize),
     Switch(usize),
+    /// A governor's applied torque.
+    Governor(usize),
 }
 
 /// What the derivation found wrong, for `check.rs` to report.
@@ -302,6 +308,13 @@ fn derive_variant(
     for (e, el) in v.elements.iter().enumerate() {
         if el.excitation.is_some() {
             v.states.push(State::Phase(e));
+        }
+    }
+    // The governors' controller states after them: they are no mechanical coordinates.
+    for (g, gov) in train.governors.iter().enumerate() {
+        v.states.push(State::Integral(g));
+        if gov.derivative.is_some() {
+            v.states.push(State::Filter(g));
         }
     }
     let mut roles: Vec<Option<SpringRole>> = vec![None; v.elements.len()];

@@ -30,7 +30,14 @@ pub(super) fn derive(
                     .switches
                     .iter()
                     .position(|s| s.name == *name)
-                    .map(ForceRef::Switch),
+                    .map(ForceRef::Switch)
+                    .or_else(|| {
+                        train
+                            .governors
+                            .iter()
+                            .position(|g| g.name == *name)
+                            .map(ForceRef::Governor)
+                    }),
             };
             match of {
                 Some(of) => outs.push(OutputExpr::Torque {

@@ -336,6 +336,7 @@ pub fn forces(train: &Train, v: &Variant) -> Forces {
         rate.push(rname);
         force.push(Sym::inlined(format!("__f{i}"), f));
     }
+    code.extend(super::governor::lets(train, v));
     Forces { code, rate, force }
 }
 
@@ -351,6 +352,11 @@ pub fn generalized_forces(train: &Train, v: &Variant, f: &Forces) -> Vec<Vec<(bo
     for (i, e) in v.elements.iter().enumerate() {
         for (s, wk) in v.in_states(train, &e.w) {
             torque[s].push((true, Sym::mul2(wk, f.force[i].clone())));
+        }
+    }
+    for (g, gov) in train.governors.iter().enumerate() {
+        for (s, k) in v.in_states(train, &[(gov.body, Sym::one())]) {
+            torque[s].push((false, Sym::mul2(k, super::governor::torque_sym(train, g))));
         }
     }
     torque
@@ -504,6 +510,7 @@ pub fn derivatives_with(
             State::Speed { .. } => acc[s].clone().unwrap_or_else(Sym::zero),
             State::Deflection(i) => f.rate[i].clone(),
             State::Phase(i) => phase_rate(train, v, i),
+            State::Integral(_) | State::Filter(_) => super::governor::rate(train, v, *st),
         })
         .collect();
     (code, derivs, defs)
@@ -527,7 +534,7 @@ pub fn speed_states(v: &Variant) -> Vec<(usize, usize, usize)> {
         .enumerate()
         .filter_map(|(s, st)| match *st {
             State::Speed { block, coord } => Some((s, block, coord)),
-            State::Deflection(_) | State::Phase(_) => None,
+            _ => None,
         })
         .collect();
     out.sort();

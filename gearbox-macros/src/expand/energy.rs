@@ -88,6 +88,12 @@ pub fn energy_power(train: &Train, v: &Variant) -> (Sym, Sym, Sym) {
             .torques
             .iter()
             .map(|t| Sym::mul2(input_sym(train, t.input), body_speed(train, v, t.body)))
+            .chain(train.governors.iter().enumerate().map(|(g, gov)| {
+                Sym::mul2(
+                    super::governor::torque_sym(train, g),
+                    body_speed(train, v, gov.body),
+                )
+            }))
             .chain(excitation_power)
             .collect(),
     );

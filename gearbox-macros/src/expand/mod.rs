@@ -8,6 +8,7 @@
 mod code;
 mod energy;
 mod excitation;
+mod governor;
 mod sparsity;
 mod switching;
 mod text;

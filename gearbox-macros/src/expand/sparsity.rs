@@ -13,6 +13,9 @@
 //!   whole block reads (the mass-matrix solve couples them; the mass matrix is constant);
 //! * a deflection state reads its element's rate; a mesh phase the gear's (and housing's)
 //!   speed states, nothing when its speed is imposed;
+//! * a governor's torque, and its integral's rate, read the measured body's speed states,
+//!   the integral and (with a derivative) the filter state; the torque acts on the driven
+//!   body's speed coordinates, and the filter's rate reads the measured speeds and itself;
 //! * a switching variant: a stuck element's torque is solved from the free accelerations of
 //!   every block a clutch, brake, freewheel or lossy mesh touches, together, so each speed
 //!   coordinate of those blocks reads the union of what all of them read (a superset for any
@@ -74,9 +77,28 @@ pub fn pattern(train: &Train, v: &Variant) -> Vec<BTreeSet<usize>> {
             rows[s].extend(element_reads[e].iter().copied());
         }
     }
+    // Governors: what the controller reads, on the driven body and on its own states.
+    for g in 0..train.governors.len() {
+        let gov = &train.governors[g];
+        let sensor = speeds_of(&[(gov.sensor, crate::sym::Sym::one())]);
+        let own = |k: State| v.states.iter().position(|s| *s == k);
+        let mut reads = sensor.clone();
+        reads.extend(own(State::Integral(g)));
+        reads.extend(own(State::Filter(g)));
+        for (s, _) in v.in_states(train, &[(gov.body, crate::sym::Sym::one())]) {
+            rows[s].extend(reads.iter().copied());
+        }
+        if let Some(i) = own(State::Integral(g)) {
+            rows[i] = reads.clone();
+        }
+        if let Some(y) = own(State::Filter(g)) {
+            rows[y] = sensor.clone();
+            rows[y].insert(y);
+        }
+    }
     for (s, st) in v.states.iter().enumerate() {
         match *st {
-            State::Speed { .. } => {}
+            State::Speed { .. } | State::Integral(_) | State::Filter(_) => {}
             State::Deflection(e) => rows[s] = speeds_of(&v.elements[e].w),
             State::Phase(e) => rows[s] = phase_reads(e),
         }

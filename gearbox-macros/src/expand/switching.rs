@@ -256,6 +256,13 @@ pub fn switching(
                 }
             }
         }
+        for (g, gov) in train.governors.iter().enumerate() {
+            if lm.side_a.contains(&gov.body) {
+                for (_, kk) in v.in_states(train, &[(gov.body, Sym::one())]) {
+                    fa.push((false, Sym::mul2(kk, super::governor::torque_sym(train, g))));
+                }
+            }
+        }
         for (i, e) in v.elements.iter().enumerate() {
             for (_, kk) in v.in_states(train, &restricted(&e.w, &lm.side_a)) {
                 fa.push((true, Sym::mul2(kk, f.force[i].clone())));
@@ -335,6 +342,7 @@ pub fn switching(
         }
         State::Deflection(i) => f.rate[i].code(),
         State::Phase(i) => super::excitation::phase_rate(train, v, i).code(),
+        State::Integral(_) | State::Filter(_) => super::governor::rate(train, v, *st).code(),
     });
     // Per element: [slip, slip rate, force, kinetic, holding, extra].
     let values = v.switches.iter().enumerate().map(|(c, sref)| {
@@ -380,6 +388,10 @@ pub fn switching(
                     quote!(#k * #id)
                 }
                 ForceRef::Switch(c) => quote!(#k * __sw[#c][2]),
+                ForceRef::Governor(g) => {
+                    let t = super::governor::torque_sym(train, *g).code();
+                    quote!(#k * #t)
+                }
             }
         }
     });

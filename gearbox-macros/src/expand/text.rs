@@ -12,11 +12,13 @@ pub fn state_name(train: &Train, v: &Variant, s: State) -> String {
         }
         State::Deflection(e) => format!("deflection({})", v.elements[e].name),
         State::Phase(e) => format!("phase({})", v.elements[e].name),
+        State::Integral(_) | State::Filter(_) => super::governor::state_name(train, s),
     }
 }
 
 pub fn state_meaning(train: &Train, v: &Variant, s: State) -> String {
     match s {
+        State::Integral(_) | State::Filter(_) => super::governor::state_meaning(train, s),
         State::Speed { block, coord } => {
             let bl = &v.blocks[block];
             let rep = train.body_name(bl.coords[coord]);
@@ -96,6 +98,8 @@ pub fn state_unit(v: &Variant, s: State) -> &'static str {
         State::Speed { .. } => "rad/s",
         State::Deflection(e) => v.elements[e].kind.deflection_unit(),
         State::Phase(_) => "rad",
+        State::Integral(_) => "N·m",
+        State::Filter(_) => "rad/s",
     }
 }
 
@@ -181,5 +185,6 @@ pub fn definitions(train: &Train, v: &Variant) -> Vec<String> {
             ));
         }
     }
+    defs.extend(super::governor::definitions(train, v));
     defs
 }

@@ -286,6 +286,7 @@ pub fn variant(train: &Train, v: &Variant) -> TokenStream {
                 let name = match of {
                     ForceRef::Element(i) => v.elements[*i].name.clone(),
                     ForceRef::Switch(c) => train.switches[*c].name.clone(),
+                    ForceRef::Governor(g) => train.governors[*g].name.clone(),
                 };
                 let t = Sym::mul2(coef.clone(), Sym::name("", format!("torque({name})")));
                 format!("{} = {}", d.name, t.text())
@@ -318,6 +319,14 @@ pub fn variant(train: &Train, v: &Variant) -> TokenStream {
                 } => {
                     let k = coef.code();
                     let id = quote::format_ident!("__f{}", e);
+                    quote!(#k * #id)
+                }
+                OutputExpr::Torque {
+                    coef,
+                    of: ForceRef::Governor(g),
+                } => {
+                    let k = coef.code();
+                    let id = quote::format_ident!("__gov_t{}", g);
                     quote!(#k * #id)
                 }
                 OutputExpr::Torque { .. } => {

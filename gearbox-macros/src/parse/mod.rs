@@ -54,13 +54,14 @@ impl Parse for Input {
 }
 
 /// The item keywords, in the order the "expected one of" message lists them.
-pub(crate) const ITEM_KEYWORDS: [&str; 16] = [
+pub(crate) const ITEM_KEYWORDS: [&str; 17] = [
     "chain",
     "planetary",
     "differential",
     "clutch",
     "brake",
     "freewheel",
+    "governor",
     "param",
     "input",
     "body",
@@ -236,6 +237,19 @@ fn item_after(
         "clutch" => parse_switch(SwitchDeclKind::Clutch, input, slips).map(Item::Switch),
         "brake" => parse_switch(SwitchDeclKind::Brake, input, slips).map(Item::Switch),
         "freewheel" => parse_switch(SwitchDeclKind::Freewheel, input, slips).map(Item::Switch),
+        "governor" => {
+            let name: Ident = input.parse()?;
+            name_colon(input, slips, "governor", &name)?;
+            let body: Ident = input.call(Ident::parse_any)?;
+            if !input.peek(syn::token::Brace) {
+                return Err(input.error(format!(
+                    "expected `{{ reference: R, kp: KP, ki: KI }}` after `governor {name}: {body}`"
+                )));
+            }
+            let fields = fields(input, slips)?;
+            opt_semi(input)?;
+            Ok(Item::Governor(Governor { name, body, fields }))
+        }
         "param" => {
             let name: Ident = input.parse()?;
             let sep = recover::equals(input)?;

@@ -9,10 +9,12 @@
 //! * `meshes.rs`: gear meshes and the treatments of a gear contact;
 //! * `sets/`: planetary sets and differentials;
 //! * `switches.rs`: clutches, brakes, freewheels;
+//! * `governors.rs`: speed governors;
 //! * `teeth.rs`: tooth counts of meshes and planetary sets;
 //! * `outputs.rs`: output expressions as linear combinations.
 
 mod elements;
+mod governors;
 mod meshes;
 mod outputs;
 mod properties;
@@ -94,6 +96,7 @@ pub fn resolve(input: &ast::Input, cx: &Ctxt) -> Train {
         treated: Vec::new(),
         torques: Vec::new(),
         switches: Vec::new(),
+        governors: Vec::new(),
         outputs: Vec::new(),
         decls: Vec::new(),
         directions: Vec::new(),
@@ -111,6 +114,7 @@ pub fn resolve(input: &ast::Input, cx: &Ctxt) -> Train {
     bodies(&mut train, &mut names, cx);
     elements::resolve(&mut train, &mut names, cx);
     switches::resolve(&mut train, &names, cx);
+    governors::resolve(&mut train, &names, cx);
     torques(&mut train, &names, cx);
     outputs::resolve(&mut train, &names, cx);
     variant_decls(&mut train, t, cx);
@@ -471,8 +475,13 @@ fn torques(train: &mut Train, names: &Names, cx: &Ctxt) {
         }
     }
     // A statement that did not parse may have been the torque (or an input's torque).
-    let maybe_torque = names.train.broken.may_be(&["torque"]);
-    if !any && !maybe_torque {
+    let maybe_torque = names.train.broken.may_be(&["torque", "governor"]);
+    let governed = names
+        .train
+        .items
+        .iter()
+        .any(|it| matches!(it, Item::Governor(_)));
+    if !any && !governed && !maybe_torque {
         cx.error_spanned_by(
             &names.train.name,
             format!(
@@ -481,9 +490,10 @@ fn torques(train: &mut Train, names: &Names, cx: &Ctxt) {
             ),
         );
     }
-    let in_laws = switches::inputs_in_laws(train);
+    let mut in_laws = switches::inputs_in_laws(train);
+    in_laws.extend(governors::inputs_in_laws(train));
     for (i, inp) in train.inputs.iter().enumerate() {
-        if any
+        if (any || governed)
             && !maybe_torque
             && !in_laws.contains(&inp.name.to_string())
             && !train.torques.iter().any(|t| t.input == i)

@@ -53,6 +53,7 @@ extern crate self as gearbox;
 pub mod bench;
 pub mod cli;
 pub mod conformance;
+pub mod drive_study;
 pub mod docs {
     //! The project's documents, the markdown files of `docs/` rendered here:
     //!

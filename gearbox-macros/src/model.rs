@@ -281,6 +281,8 @@ pub struct Governor {
     /// Output limits (N·m).
     pub min: Option<usize>,
     pub max: Option<usize>,
+    /// Droop (rad/s per N·m of integral torque): the steady speed falls by `droop·τ`.
+    pub droop: Option<usize>,
     /// The anti-windup tracking time constant (s); `None`: `kp/ki`.
     pub tracking: Option<usize>,
     /// The availability (1 = the full torque): an expression of the parameters and inputs.

@@ -15,7 +15,10 @@
 //! * [`backlash_pair`]: a gear pair whose compliant mesh has backlash;
 //! * [`lossy_pair`]: a gear pair whose mesh efficiency follows the power flow;
 //! * [`shaft10`], [`shaft50`], [`shaft200`]: a motor, a flexible shaft discretised into 10,
-//!   50 or 200 lumped inertias (`chain`), and a rotor.
+//!   50 or 200 lumped inertias (`chain`), and a rotor;
+//! * [`tiltrotor_drive`]: a V-22-class tiltrotor's drive system, two governed engines,
+//!   freewheels, proprotor gearboxes with a final planetary, the rotors, and the cross-wing
+//!   interconnect shaft with its mid-wing gearbox (variants `rigid`, `compliant`).
 
 mod backlash_pair_train;
 mod chain_train;
@@ -26,6 +29,7 @@ mod lossy_pair_train;
 mod oscillator_train;
 mod planetary_train;
 mod spur_pair_train;
+mod tiltrotor_drive_train;
 mod tiltrotor_train;
 mod two_stage_train;
 
@@ -38,6 +42,7 @@ pub use lossy_pair_train::lossy_pair;
 pub use oscillator_train::oscillator;
 pub use planetary_train::planetary;
 pub use spur_pair_train::spur_pair;
+pub use tiltrotor_drive_train::tiltrotor_drive;
 pub use tiltrotor_train::tiltrotor;
 pub use two_stage_train::two_stage;
 
@@ -61,6 +66,7 @@ gearbox_core::catalog! {
         shaft10,
         shaft50,
         shaft200,
+        tiltrotor_drive,
     }
 }
 

@@ -60,6 +60,7 @@ mod sensitivity;
 mod set;
 mod simulate;
 mod spectrum;
+mod study;
 mod sweep;
 
 use std::ffi::OsString;
@@ -105,6 +106,8 @@ pub enum Command {
     Spectrum(spectrum::Args),
     /// Reproduce the report's tables (report-compatible) beside the corrected analysis.
     Report(report::Args),
+    /// A system-level study of a built-in model (tiltrotor_drive): trim, asymmetric load, one engine out, modes, Campbell diagram.
+    Study(study::Args),
     /// Measure the solvers and the report computation on this machine.
     Bench(bench::Args),
     /// Reproduce the Modelica Standard Library's Rotational examples within the MAP-LIB tube.
@@ -269,6 +272,7 @@ pub fn run<C: Catalog>(cli: Cli, catalog: &C) -> Result<(), CliError> {
         Command::Periodic(a) => periodic::run(a, catalog),
         Command::Spectrum(a) => spectrum::run(a, catalog),
         Command::Report(a) => report::run(a),
+        Command::Study(a) => study::run(a),
         Command::Bench(a) => bench::run(a),
         Command::Conformance(a) => conformance::run(a),
     }

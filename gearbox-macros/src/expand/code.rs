@@ -116,6 +116,12 @@ pub fn prelude(train: &Train, v: &Variant) -> Prelude {
         let id = format_ident!("__u{}", i);
         quote!(let #id: D = u[#i];)
     });
+    // By name too, those a friction law reads (a coefficient as a signal).
+    let law_inputs = super::governor::inputs_of_laws(train);
+    let inputs = inputs.chain(law_inputs.into_iter().map(|i| {
+        let (id, name) = (format_ident!("__u{}", i), &train.inputs[i].name);
+        quote!(let #name: D = #id;)
+    }));
     let states = (0..v.states.len()).map(|i| {
         let id = format_ident!("__x{}", i);
         quote!(let #id: D = x[#i];)

@@ -3,7 +3,7 @@
 //! filtered speed `y` (a state):
 //!
 //! ```text
-//! e   = r − ω                              speed error (r the reference)
+//! e   = r − ω − D·I                        speed error (r the reference, D the droop)
 //! ḋ   = (ω − y)/T_f                        the measured speed's filtered rate (= ẏ)
 //! c   = kp·e + I − kd·ḋ                    command (derivative on the measurement)
 //! s   = min(max(c, lo), hi)                limited command
@@ -16,6 +16,9 @@
 //! actuator delivers and what the controller commands, so it does not wind up while the
 //! output is limited, nor while the actuator is unavailable). Unlimited and available,
 //! `τ = c` and the law is the textbook PI(D): `τ = kp·e + ki∫e − kd·ω̇_f`.
+//!
+//! With a droop D the steady speed is `r − D·τ`: governors on one drive then share its
+//! load equally (two isochronous ones, D = 0, leave the split undetermined).
 //!
 //! The torque enters the generalized forces like an input's, and its power `τ·Ω_b` counts
 //! as input power, so the energy balance holds with the controller as an external source.
@@ -123,9 +126,13 @@ pub fn lets(train: &Train, v: &Variant) -> TokenStream {
             }
             None => quote!((#tid - #cid) * #ki / #kp),
         };
+        let droop = gov.droop.map(|d| {
+            let d = train.value_sym(d).code();
+            quote!(- #d * #i_state)
+        });
         code.extend(quote! {
             let #wid: D = #w;
-            let #eid: D = #r - #wid;
+            let #eid: D = #r - #wid #droop;
             let #cid: D = #kp * #eid + #i_state;
             #derivative
             let #sid: D = #s;
@@ -208,8 +215,12 @@ pub fn definitions(train: &Train, v: &Variant) -> Vec<String> {
         let i = state_of(v, State::Integral(g))
             .map(|s| s.text())
             .unwrap_or_default();
+        let droop = gov
+            .droop
+            .map(|d| format!(" - {}·{i}", train.value_sym(d).text()))
+            .unwrap_or_default();
         defs.push(format!(
-            "e_{n} = {} - {w}   (speed error of governor {n}, measuring speed({}))",
+            "e_{n} = {} - {w}{droop}   (speed error of governor {n}, measuring speed({}))",
             law_text(&gov.reference),
             train.body_name(gov.sensor)
         ));
@@ -245,4 +256,17 @@ pub fn definitions(train: &Train, v: &Variant) -> Vec<String> {
         ));
     }
     defs
+}
+
+/// The inputs the friction laws read (bound by name where the forces are computed).
+pub fn inputs_of_laws(train: &Train) -> Vec<usize> {
+    let used: Vec<String> = train
+        .elements
+        .iter()
+        .filter_map(|e| e.law.as_ref())
+        .flat_map(|l| expr::idents(&l.body))
+        .collect();
+    (0..train.inputs.len())
+        .filter(|&i| used.contains(&train.inputs[i].name.to_string()))
+        .collect()
 }

@@ -202,7 +202,7 @@ fn friction(
         }
     };
     if let Some(v) = &var {
-        let mut known = names.known(false);
+        let mut known = names.known(true);
         known.insert(v.to_string());
         expr::check_idents(
             cx,
@@ -210,7 +210,7 @@ fn friction(
             &known,
             &format!("friction law `{name}`"),
             &format!(
-                "the law may use its argument `{v}` and the {}",
+                "the law may use its argument `{v}`, the inputs and the {}",
                 names.param_hint()
             ),
         );

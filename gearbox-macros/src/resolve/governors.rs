@@ -1,5 +1,5 @@
 //! Speed governors: `governor NAME: BODY { reference: R, kp: KP, ki: KI [, speed: SENSOR]
-//! [, kd: KD, filter: TF] [, min: LO] [, max: HI] [, tracking: TT] [, availability: A] }`.
+//! [, kd: KD, filter: TF] [, min: LO] [, max: HI] [, tracking: TT] [, droop: D] [, availability: A] }`.
 //! The gains, limits and time constants are values of the parameters; the reference and the
 //! availability are expressions of the parameters and inputs (signals).
 
@@ -13,7 +13,7 @@ use crate::ctxt::Ctxt;
 use crate::expr;
 use crate::model::{Governor, ParamKind, Train, UserLaw};
 
-const PROPERTIES: [&str; 10] = [
+const PROPERTIES: [&str; 11] = [
     "reference",
     "kp",
     "ki",
@@ -23,6 +23,7 @@ const PROPERTIES: [&str; 10] = [
     "min",
     "max",
     "tracking",
+    "droop",
     "availability",
 ];
 
@@ -101,6 +102,7 @@ pub(super) fn resolve(train: &mut Train, names: &Names, cx: &Ctxt) {
             ParamKind::Positive,
             "anti-windup tracking time constant",
         );
+        let droop = value("droop", ParamKind::NonNegative, "droop");
         match (kd, filter) {
             (Some(_), None) => cx.error_spanned_by(
                 &f["kd"].key,
@@ -147,6 +149,7 @@ pub(super) fn resolve(train: &mut Train, names: &Names, cx: &Ctxt) {
             min,
             max,
             tracking,
+            droop,
             availability,
         });
     }

@@ -492,6 +492,9 @@ fn torques(train: &mut Train, names: &Names, cx: &Ctxt) {
     }
     let mut in_laws = switches::inputs_in_laws(train);
     in_laws.extend(governors::inputs_in_laws(train));
+    for law in train.elements.iter().filter_map(|e| e.law.as_ref()) {
+        in_laws.extend(expr::idents(&law.body));
+    }
     for (i, inp) in train.inputs.iter().enumerate() {
         if (any || governed)
             && !maybe_torque

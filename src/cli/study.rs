@@ -1,0 +1,372 @@
+//! `gearbox study MODEL [--out DIR] [--json]`: a system-level study of a built-in model, in
+//! the spirit of `gearbox report`. One study exists, `tiltrotor_drive` (see
+//! `gearbox::drive_study`): hover trim, an asymmetric rotor load, one engine out, the modes
+//! and the Campbell diagram, as tables, SVG figures and `study.md` in DIR (default `out/`).
+
+use super::{CliError, print_json, set};
+use gearbox::drive_study::{self, DriveStudy, Setup};
+use gearbox::plot::{LINE_CHART_SIZE, LineChart, Series, line_chart};
+
+#[derive(clap::Args, Debug)]
+pub struct Args {
+    /// The model studied (`tiltrotor_drive`).
+    pub model: String,
+    /// Parameter overrides, `NAME=VALUE` (repeatable).
+    #[arg(long = "set", value_name = "NAME=VALUE")]
+    pub set: Vec<String>,
+    /// Folder for the figures (SVG) and study.md.
+    #[arg(long, default_value = "out")]
+    pub out: std::path::PathBuf,
+    /// Print the tables only; write no files.
+    #[arg(long)]
+    pub no_figures: bool,
+    /// Machine-readable output.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// The models that have a study.
+pub const STUDIES: [&str; 1] = ["tiltrotor_drive"];
+
+pub fn run(a: Args) -> Result<(), CliError> {
+    if a.model != "tiltrotor_drive" {
+        return Err(CliError::Usage(format!(
+            "no study for model `{}` (studies: {})",
+            a.model,
+            STUDIES.join(", ")
+        )));
+    }
+    let mut params = gearbox::models::tiltrotor_drive::Params::default();
+    set::apply(&mut params, &a.set)?;
+    let setup = Setup::default();
+    let s = drive_study::run(&params, &setup).map_err(|e| match e {
+        drive_study::DriveError::Param(p) => CliError::Usage(p.to_string()),
+        e => CliError::Failed(e.to_string()),
+    })?;
+    let written = if a.no_figures {
+        Vec::new()
+    } else {
+        write_files(&s, &a.out)?
+    };
+    if a.json {
+        let mut v = serde_json::to_value(&s)
+            .map_err(|e| CliError::Failed(format!("cannot write JSON: {e}")))?;
+        v["campbell"] = serde_json::json!({
+            "undamped_hz": s.campbell.undamped_hz,
+            "excitations": s.campbell.excitations.iter().map(|e| serde_json::json!({
+                "name": e.name, "order": e.order,
+            })).collect::<Vec<_>>(),
+            "crossings": s.campbell.crossings,
+        });
+        v["files"] = serde_json::json!(written);
+        return print_json(&v);
+    }
+    for line in markdown(&s, &[]).lines() {
+        outln!("{line}");
+    }
+    if !written.is_empty() {
+        outln!();
+        outln!(
+            "Wrote {} files to {}: {}",
+            written.len(),
+            a.out.display(),
+            written.join(", ")
+        );
+    }
+    Ok(())
+}
+
+fn fail(e: impl std::fmt::Display) -> CliError {
+    CliError::Failed(e.to_string())
+}
+
+/// The figures: (file, title, SVG).
+pub fn figures(s: &DriveStudy) -> Result<Vec<(&'static str, String, String)>, CliError> {
+    let o = &s.engine_out;
+    let col = |k: usize| o.samples.iter().map(|r| r[k]).collect::<Vec<f64>>();
+    let t = col(0);
+    let (w, h) = LINE_CHART_SIZE;
+    let mut out = Vec::new();
+    let speeds = LineChart {
+        title: "One engine out: rotor speeds".into(),
+        x_label: "Time (s)".into(),
+        y_label: "Rotor speed (rpm)".into(),
+        series: vec![
+            Series::new("left rotor (failed engine's side)", t.clone(), col(1)).colour(0),
+            Series::new("right rotor", t.clone(), col(2))
+                .colour(1)
+                .dashed(),
+        ],
+        log_x: false,
+        log_y: false,
+        markers: Vec::new(),
+    };
+    out.push((
+        "engine_out_speeds.svg",
+        speeds.title.clone(),
+        line_chart(&speeds, w, h).map_err(fail)?,
+    ));
+    let torques = LineChart {
+        title: "One engine out: engine and interconnect torques".into(),
+        x_label: "Time (s)".into(),
+        y_label: "Torque (N·m)".into(),
+        series: vec![
+            Series::new("left engine (failing)", t.clone(), col(5)).colour(0),
+            Series::new("right engine", t.clone(), col(6)).colour(1),
+            Series::new("interconnect, left to right", t.clone(), col(7))
+                .colour(2)
+                .dashed(),
+        ],
+        log_x: false,
+        log_y: false,
+        markers: Vec::new(),
+    };
+    out.push((
+        "engine_out_torques.svg",
+        torques.title.clone(),
+        line_chart(&torques, w, h).map_err(fail)?,
+    ));
+    let fw = LineChart {
+        title: "One engine out: the left freewheel overruns".into(),
+        x_label: "Time (s)".into(),
+        y_label: "Speed (rad/s)".into(),
+        series: vec![
+            Series::new("left engine", t.clone(), col(3)).colour(0),
+            Series::new("left gearbox input (driven side)", t.clone(), col(8))
+                .colour(1)
+                .dashed(),
+        ],
+        log_x: false,
+        log_y: false,
+        markers: Vec::new(),
+    };
+    out.push((
+        "engine_out_freewheel.svg",
+        fw.title.clone(),
+        line_chart(&fw, w, h).map_err(fail)?,
+    ));
+    let (lo, hi) = s.setup.campbell_range;
+    let title = "tiltrotor_drive (compliant): Campbell diagram against the rotor speed";
+    let c = super::campbell::chart(&s.campbell, title, (lo, hi), 1);
+    out.push((
+        "campbell.svg",
+        title.to_string(),
+        line_chart(&c, w, h).map_err(fail)?,
+    ));
+    Ok(out)
+}
+
+fn write_files(s: &DriveStudy, dir: &std::path::Path) -> Result<Vec<String>, CliError> {
+    let figs = figures(s)?;
+    gearbox::output::create_dir(dir).map_err(fail)?;
+    let mut names = Vec::new();
+    for (file, _, svg) in &figs {
+        gearbox::output::write_atomic(&dir.join(file), svg.as_bytes()).map_err(fail)?;
+        names.push(file.to_string());
+    }
+    let list: Vec<(&str, &str)> = figs.iter().map(|(f, t, _)| (*f, t.as_str())).collect();
+    let md = markdown(s, &list);
+    gearbox::output::write_atomic(&dir.join("study.md"), md.as_bytes()).map_err(fail)?;
+    names.push("study.md".into());
+    Ok(names)
+}
+
+fn n0(v: f64) -> String {
+    format!("{v:.0}")
+}
+
+/// `study.md` (also the text output, without the figure links).
+pub fn markdown(s: &DriveStudy, figures: &[(&str, &str)]) -> String {
+    let mut m = String::new();
+    let mut w = |line: String| {
+        m.push_str(&line);
+        m.push('\n');
+    };
+    let (t, a, o) = (&s.trim, &s.asymmetric, &s.engine_out);
+    w("# tiltrotor_drive: drive-system study".into());
+    w(String::new());
+    w(format!(
+        "Overall ratio engine : rotor {:.4}; interconnect at {:.2} × the engine speed. Hover: {} rpm, {:.0} kW per rotor (cq = {:.4} N·m·s²). Rigid variant unless said.",
+        s.ratio,
+        s.interconnect_ratio,
+        s.setup.hover_rpm,
+        s.setup.hover_power / 1e3,
+        s.cq_hover
+    ));
+    w(String::new());
+    w("## Hover trim and an asymmetric rotor load".into());
+    w(String::new());
+    w(format!(
+        "| quantity | symmetric trim | left rotor +{:.0} % |",
+        100.0 * s.setup.asymmetry
+    ));
+    w("|---|---:|---:|".into());
+    let row = |name: &str, x: [f64; 2], y: [f64; 2]| {
+        format!(
+            "| {name} (left / right) | {} / {} | {} / {} |",
+            n0(x[0]),
+            n0(x[1]),
+            n0(y[0]),
+            n0(y[1])
+        )
+    };
+    w(format!(
+        "| rotor speed (rpm) | {:.2} / {:.2} | {:.2} / {:.2} |",
+        t.rotor_rpm[0], t.rotor_rpm[1], a.rotor_rpm[0], a.rotor_rpm[1]
+    ));
+    w(row("engine torque (N·m)", t.engine_torque, a.engine_torque));
+    w(row(
+        "freewheel torque (N·m)",
+        t.freewheel_torque,
+        a.freewheel_torque,
+    ));
+    w(row("mast torque (N·m)", t.mast_torque, a.mast_torque));
+    w(row(
+        "rotor torque cq·Ω² (N·m)",
+        t.rotor_torque,
+        a.rotor_torque,
+    ));
+    w(format!(
+        "| interconnect torque, left to right (N·m) | {:.3} | {:.1} |",
+        t.interconnect_torque, a.interconnect_torque
+    ));
+    w(String::new());
+    w(format!(
+        "The interconnect balances the asymmetry: half the load difference reflected to the shaft, (Q_r − Q_l)/(2·N·{:.2}) = {:.1} N·m. Each freewheel passes half the total rotor torque reflected, Σ Q/(2N) = {:.1} N·m; the engines add their drag.",
+        s.interconnect_ratio,
+        s.asymmetric_closed_form,
+        (t.rotor_torque[0] + t.rotor_torque[1]) / (2.0 * s.ratio)
+    ));
+    w(String::new());
+    w("## One engine out".into());
+    w(String::new());
+    w(format!(
+        "The left engine's availability ramps from 1 to 0 between t = {} s and {} s; Rodas4 (rtol 1e-7) with the freewheels' switching located as events, {} steps.",
+        s.setup.fail_at,
+        s.setup.fail_at + s.setup.fail_time,
+        o.steps
+    ));
+    w(String::new());
+    w("| quantity | value |".into());
+    w("|---|---:|".into());
+    w(format!(
+        "| rotor speed before (rpm) | {:.2} |",
+        o.initial_rpm
+    ));
+    w(format!(
+        "| minimum rotor speed (rpm) | {:.2} at t = {:.3} s |",
+        o.min_rpm, o.t_min
+    ));
+    w(format!("| droop (%) | {:.2} |", o.droop_percent));
+    w(format!(
+        "| rotor speed at t = {} s (rpm) | {:.2} |",
+        s.setup.t_end, o.final_rpm
+    ));
+    w(format!(
+        "| recovery time, from the failure's start to within 10 % of the droop of the final speed (s) | {:.2} |",
+        o.recovery_time
+    ));
+    w(format!(
+        "| interconnect peak torque (N·m) | {:.1} at t = {:.3} s |",
+        o.interconnect_peak, o.t_peak
+    ));
+    w(format!(
+        "| surviving engine's peak torque / its limit (N·m) | {:.0} / {:.0} |",
+        o.surviving_peak, o.torque_limit
+    ));
+    w(format!(
+        "| surviving engine's final torque / the whole load reflected (N·m) | {:.1} / {:.1} |",
+        o.surviving_torque, o.whole_load_reflected
+    ));
+    w(format!(
+        "| energy: ΔE, ∫P_in, ∫P_diss (MJ) | {:.4}, {:.4}, {:.4} |",
+        o.energy_change / 1e6,
+        o.input_energy / 1e6,
+        o.dissipated_energy / 1e6
+    ));
+    w(String::new());
+    w("| event | t (s) | engine speed (rad/s) | driven side (rad/s) |".into());
+    w("|---|---:|---:|---:|".into());
+    for e in &o.events {
+        w(format!(
+            "| {} {} | {:.4} | {:.3} | {:.3} |",
+            e.element, e.kind, e.t, e.engine_speed, e.input_speed
+        ));
+    }
+    w(String::new());
+    w("## Modes".into());
+    w(String::new());
+    for md in &s.modes {
+        let und: Vec<String> = md.undamped_hz.iter().map(|f| format!("{f:.2}")).collect();
+        w(format!(
+            "**{}** ({} states). Undamped elastic modes (Hz): {}.",
+            md.variant,
+            md.states,
+            und.join(", ")
+        ));
+        w(String::new());
+        let osc: Vec<String> = md
+            .damped
+            .iter()
+            .filter(|d| d.im > 0.0)
+            .map(|d| format!("{:.2} Hz ζ {:.3}", d.hz, d.zeta))
+            .collect();
+        let real: Vec<String> = md
+            .damped
+            .iter()
+            .filter(|d| d.im == 0.0)
+            .map(|d| format!("{:.3}", d.re))
+            .collect();
+        w(format!(
+            "Damped at the trim: {}; real poles (1/s): {}.",
+            osc.join(", "),
+            real.join(", ")
+        ));
+        w(String::new());
+    }
+    w("## Campbell diagram".into());
+    w(String::new());
+    w(format!(
+        "Compliant variant, trimmed at {} rotor speeds over {}–{} rpm (airplane mode {} rpm, helicopter mode {} rpm), orders per revolution of the left rotor.",
+        s.setup.campbell_points,
+        s.setup.campbell_range.0,
+        s.setup.campbell_range.1,
+        s.setup.airplane_rpm,
+        s.setup.hover_rpm
+    ));
+    w(String::new());
+    w("| excitation | order |".into());
+    w("|---|---:|".into());
+    for e in &s.campbell.excitations {
+        w(format!("| {} | {:.4} |", e.name, e.order));
+    }
+    w(String::new());
+    if s.campbell.crossings.is_empty() {
+        w("No undamped mode meets an order (first harmonic) in the range.".into());
+    } else {
+        w("| critical speed (rpm) | mode (Hz) | excitation |".into());
+        w("|---:|---:|---|".into());
+        // Modes of one frequency (the two sides, the planets) cross an order once.
+        let mut seen: Vec<String> = Vec::new();
+        for c in &s.campbell.crossings {
+            let row = format!(
+                "| {:.1} | {:.2} | {} |",
+                c.speed_rpm, c.mode_hz, c.excitation
+            );
+            if !seen.contains(&row) {
+                w(row.clone());
+                seen.push(row);
+            }
+        }
+    }
+    if !figures.is_empty() {
+        w(String::new());
+        w("## Figures".into());
+        w(String::new());
+        for (f, title) in figures {
+            w(format!("![{title}]({f})"));
+            w(String::new());
+        }
+    }
+    m
+}

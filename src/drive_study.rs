@@ -27,7 +27,7 @@ use gearbox_core::campbell::{crossings, damped_crossings, orders};
 use gearbox_core::{
     Campbell, CampbellPoint, EquilibriumOptions, Method, Model, Normalization, OperatingPoint,
     ParamSet, Signal, SimOptions, SwitchMode, consistent_equilibrium, eigenvalues, linearize_mode,
-    natural_mode, simulate, undamped_modes,
+    simulate, undamped_modes,
 };
 use gearbox_models::tiltrotor_drive::{Compliant, Params, Rigid};
 
@@ -210,7 +210,6 @@ pub fn trim<M: Model<N, Params = Params>, const N: usize>(
         consistent_equilibrium(m, p, &u, &opts).map_err(|e| failed("trim")(e.to_string()))?;
     let pv = p.values();
     let x: [f64; N] = eq.x.into();
-    let _ = natural_mode::<M, N>;
     let o = |name: &str| output(m, &pv, &x, &u, &mode, name);
     let rpm = |w: f64| w * 60.0 / std::f64::consts::TAU;
     let (wl, wr) = (o("rotor_speed_l"), o("rotor_speed_r"));

@@ -138,3 +138,32 @@ fn energy_balances_across_the_engine_out_transient() {
     );
     assert!(o.input_energy > 0.0 && o.dissipated_energy > 0.0);
 }
+
+#[test]
+fn the_study_command_prints_its_json_and_rejects_other_models() {
+    let out = crate::common::cli::command()
+        .args(["study", "tiltrotor_drive", "--json", "--no-figures"])
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    for key in ["trim", "asymmetric", "engine_out", "modes", "campbell"] {
+        assert!(v.get(key).is_some(), "no `{key}`");
+    }
+    assert!(
+        v["engine_out"]["events"]
+            .as_array()
+            .is_some_and(|e| !e.is_empty())
+    );
+    let out = crate::common::cli::command()
+        .args(["study", "tiltrotor"])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(err.trim().lines().count(), 1, "{err}");
+}

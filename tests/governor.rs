@@ -168,7 +168,6 @@ fn the_integral_does_not_wind_up_past_the_limit() {
     // I = hi, is negative above, positive below: the integral settles at the limit.
     let p = one_pi::Params::default().values();
     let m = one_pi::Default;
-    let e = 40.0 - 10.0;
     let at = |i: f64| m.rhs(&p, &[10.0, i], &[1.0])[1];
     assert!(at(400.0).abs() < 1e-12, "{}", at(400.0));
     assert!(at(600.0) < 0.0 && at(399.0) > 0.0);
@@ -180,7 +179,6 @@ fn the_integral_does_not_wind_up_past_the_limit() {
     assert!((f[0] + 30.0 / 2.0).abs() < 1e-12);
     let want = 20.0 * (40.0 - 60.0) + (0.0 - (8.0 * (40.0 - 60.0) - 50.0)) * 20.0 / 8.0;
     assert!((f[1] - want).abs() < 1e-9, "{} vs {want}", f[1]);
-    let _ = e;
 }
 
 #[test]

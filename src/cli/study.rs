@@ -83,7 +83,14 @@ fn fail(e: impl std::fmt::Display) -> CliError {
 /// The figures: (file, title, SVG).
 pub fn figures(s: &DriveStudy) -> Result<Vec<(&'static str, String, String)>, CliError> {
     let o = &s.engine_out;
-    let col = |k: usize| o.samples.iter().map(|r| r[k]).collect::<Vec<f64>>();
+    // Every fourth sample (1,500 intervals over the run) is a smooth curve at this size.
+    let col = |k: usize| {
+        o.samples
+            .iter()
+            .step_by(4)
+            .map(|r| r[k])
+            .collect::<Vec<f64>>()
+    };
     let t = col(0);
     let (w, h) = LINE_CHART_SIZE;
     let mut out = Vec::new();

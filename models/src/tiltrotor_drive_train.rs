@@ -126,12 +126,15 @@ gearbox_core::gear_train! {
         /// Right engine availability
         input avail_r;
 
+        // The rotors first: the state list starts with their speeds (an engine is never
+        // faster than its driven side, whose freewheel would then be locked).
+        body rotor_l { inertia: j_rot }
+        body rotor_r { inertia: j_rot }
         body engine_l { inertia: j_e }
         body input_l { inertia: j_in }
         body gear1_l { inertia: j_g1 }
         body gear2_l { inertia: j_g2 }
         body mast_l { inertia: j_c }
-        body rotor_l { inertia: j_rot }
         body tilt_l { inertia: j_t }
         body mid_l { inertia: j_m }
         body mid_r { inertia: j_m }
@@ -141,7 +144,6 @@ gearbox_core::gear_train! {
         body gear1_r { inertia: j_g1 }
         body gear2_r { inertia: j_g2 }
         body mast_r { inertia: j_c }
-        body rotor_r { inertia: j_rot }
 
         governor gov_l: engine_l {
             reference: n_ref, kp: kp, ki: ki, droop: droop,

@@ -129,9 +129,9 @@ pub fn chart(c: &Campbell, title: &str, (lo, hi): (f64, f64), harmonics: usize) 
         }
     }
     let mut colour = 1;
-    for e in &c.excitations {
+    for (order, label) in order_lines(c) {
         for h in 1..=harmonics {
-            let slope = h as f64 * e.order / 60.0;
+            let slope = h as f64 * order / 60.0;
             if slope * lo > top {
                 continue;
             }
@@ -147,11 +147,7 @@ pub fn chart(c: &Campbell, title: &str, (lo, hi): (f64, f64), harmonics: usize) 
                 .map(|i| start + (end - start) * i as f64 / (n - 1) as f64)
                 .collect();
             let ys: Vec<f64> = xs.iter().map(|x| slope * x).collect();
-            let label = if h == 1 {
-                format!("{} ×{:.4}", e.name, e.order)
-            } else {
-                String::new()
-            };
+            let label = if h == 1 { label.clone() } else { String::new() };
             let mut s = Series::new(label, xs, ys).colour(colour);
             if h > 1 {
                 s = s.dashed();
@@ -182,7 +178,11 @@ pub fn chart(c: &Campbell, title: &str, (lo, hi): (f64, f64), harmonics: usize) 
         }
     }
     LineChart {
-        title: format!("{title} (harmonics 2, 3 of each order dashed)"),
+        title: if harmonics > 1 {
+            format!("{title} (harmonics 2–{harmonics} dashed)")
+        } else {
+            title.to_string()
+        },
         x_label: "Speed (rpm)".into(),
         y_label: "Frequency (Hz)".into(),
         series,
@@ -190,6 +190,55 @@ pub fn chart(c: &Campbell, title: &str, (lo, hi): (f64, f64), harmonics: usize) 
         log_y,
         markers,
     }
+}
+
+/// The excitation lines of the chart: one per distinct order (excitations of equal order,
+/// such as the same mesh on both sides of a symmetric train, draw the same line), labelled
+/// `×ORDER` and the excitations' names, the bodies of a long shaft list shortened.
+fn order_lines(c: &Campbell) -> Vec<(f64, String)> {
+    let mut lines: Vec<(f64, Vec<String>)> = Vec::new();
+    for e in &c.excitations {
+        let name = short_name(&e.name);
+        match lines
+            .iter_mut()
+            .find(|(o, _)| (o - e.order).abs() <= 1e-9 * e.order.abs())
+        {
+            Some((_, names)) => names.push(name),
+            None => lines.push((e.order, vec![name])),
+        }
+    }
+    lines
+        .into_iter()
+        .map(|(order, names)| {
+            let names = if names.len() > 3 {
+                format!("{}, … ({} in all)", names[..2].join(", "), names.len())
+            } else {
+                names.join(", ")
+            };
+            (order, format!("×{order:.4} {names}"))
+        })
+        .collect()
+}
+
+/// `shaft(a, b, c, d, e)` as `shaft(a, b, …+3)`: the legend names a shaft order by its
+/// first bodies (the JSON and the tables keep every name).
+fn short_name(name: &str) -> String {
+    let Some(inner) = name
+        .strip_prefix("shaft(")
+        .and_then(|r| r.strip_suffix(')'))
+    else {
+        return name.to_string();
+    };
+    let bodies: Vec<&str> = inner.split(", ").collect();
+    if bodies.len() <= 2 {
+        return name.to_string();
+    }
+    format!(
+        "shaft({}, {}, …+{})",
+        bodies[0],
+        bodies[1],
+        bodies.len() - 2
+    )
 }
 
 struct Visit<'a>(&'a Args);

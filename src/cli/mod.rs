@@ -61,6 +61,7 @@ mod sensitivity;
 mod set;
 mod simulate;
 mod spectrum;
+mod study;
 mod sweep;
 
 use std::ffi::OsString;
@@ -108,6 +109,8 @@ pub enum Command {
     Report(report::Args),
     /// Monte Carlo study of the parameters: step metrics, equilibrium and modes per sample, their statistics.
     Montecarlo(montecarlo::Args),
+    /// A system-level study of a built-in model (tiltrotor_drive): trim, asymmetric load, one engine out, modes, Campbell diagram.
+    Study(study::Args),
     /// Measure the solvers and the report computation on this machine.
     Bench(bench::Args),
     /// Reproduce the Modelica Standard Library's Rotational examples within the MAP-LIB tube.
@@ -273,6 +276,7 @@ pub fn run<C: Catalog>(cli: Cli, catalog: &C) -> Result<(), CliError> {
         Command::Spectrum(a) => spectrum::run(a, catalog),
         Command::Report(a) => report::run(a),
         Command::Montecarlo(a) => montecarlo::run(a, catalog),
+        Command::Study(a) => study::run(a),
         Command::Bench(a) => bench::run(a),
         Command::Conformance(a) => conformance::run(a),
     }

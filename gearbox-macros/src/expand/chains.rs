@@ -301,6 +301,7 @@ pub fn rhs(
             }
         }
     }
+    rest.extend(f.tail.clone());
     rest.extend(acode.clone());
     for (s, d) in derivs.iter().enumerate() {
         if !looped[s] {

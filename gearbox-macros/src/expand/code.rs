@@ -116,6 +116,12 @@ pub fn prelude(train: &Train, v: &Variant) -> Prelude {
         let id = format_ident!("__u{}", i);
         quote!(let #id: D = u[#i];)
     });
+    // By name too, those a friction law reads (a coefficient as a signal).
+    let law_inputs = super::governor::inputs_of_laws(train);
+    let inputs = inputs.chain(law_inputs.into_iter().map(|i| {
+        let (id, name) = (format_ident!("__u{}", i), &train.inputs[i].name);
+        quote!(let #name: D = #id;)
+    }));
     let states = (0..v.states.len()).map(|i| {
         let id = format_ident!("__x{}", i);
         quote!(let #id: D = x[#i];)
@@ -202,6 +208,8 @@ pub struct Forces {
     /// The `let`s of each element alone (`code` is their concatenation), for a right-hand
     /// side that computes some elements in a loop (`chains.rs`).
     pub parts: Vec<TokenStream>,
+    /// The `let`s after the elements' (the governors' torques), also in `code`.
+    pub tail: TokenStream,
     pub rate: Vec<Sym>,
     pub force: Vec<Sym>,
 }
@@ -210,6 +218,7 @@ pub fn forces(train: &Train, v: &Variant) -> Forces {
     let mut f = Forces {
         code: TokenStream::new(),
         parts: Vec::new(),
+        tail: super::governor::lets(train, v),
         rate: Vec::new(),
         force: Vec::new(),
     };
@@ -221,6 +230,7 @@ pub fn forces(train: &Train, v: &Variant) -> Forces {
         f.rate.push(rate);
         f.force.push(force);
     }
+    f.code.extend(f.tail.clone());
     f
 }
 
@@ -374,6 +384,11 @@ pub fn generalized_forces(train: &Train, v: &Variant, f: &Forces) -> Vec<Vec<(bo
             torque[s].push((true, Sym::mul2(wk, f.force[i].clone())));
         }
     }
+    for (g, gov) in train.governors.iter().enumerate() {
+        for (s, k) in v.in_states(train, &[(gov.body, Sym::one())]) {
+            torque[s].push((false, Sym::mul2(k, super::governor::torque_sym(train, g))));
+        }
+    }
     torque
 }
 
@@ -525,6 +540,7 @@ pub fn derivatives_with(
             State::Speed { .. } => acc[s].clone().unwrap_or_else(Sym::zero),
             State::Deflection(i) => f.rate[i].clone(),
             State::Phase(i) => phase_rate(train, v, i),
+            State::Integral(_) | State::Filter(_) => super::governor::rate(train, v, *st),
         })
         .collect();
     (code, derivs, defs)
@@ -548,7 +564,7 @@ pub fn speed_states(v: &Variant) -> Vec<(usize, usize, usize)> {
         .enumerate()
         .filter_map(|(s, st)| match *st {
             State::Speed { block, coord } => Some((s, block, coord)),
-            State::Deflection(_) | State::Phase(_) => None,
+            _ => None,
         })
         .collect();
     out.sort();

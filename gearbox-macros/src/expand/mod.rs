@@ -10,6 +10,7 @@ mod chains;
 mod code;
 mod energy;
 mod excitation;
+mod governor;
 mod sparsity;
 mod switching;
 mod text;

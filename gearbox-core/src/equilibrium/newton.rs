@@ -20,7 +20,7 @@
 //! iterate: try another initial guess, or the model has no isolated equilibrium, e.g. a free
 //! inertia driven by a constant torque).
 
-use nalgebra::{DMatrix, DVector, SMatrix, SVector};
+use nalgebra::{SMatrix, SVector};
 
 use super::{Equilibrium, EquilibriumOptions};
 use crate::error::{AnalysisError, check_finite};
@@ -113,6 +113,13 @@ where
 
 /// Solve `J Δ = r` by LU with partial pivoting; singular when a pivot is below
 /// `N · eps · max|pivot|`.
+///
+/// The factorisation and the substitutions are nalgebra's `LU::new` and `LU::solve`
+/// operation for operation (pivot: the first largest `|a|` of the column; multipliers by the
+/// reciprocal of the pivot, `l = a · (1/p)`; updates `a − l·u`; a zero column skipped), on
+/// the stack: the same `Δ` to the last bit without the five heap allocations per iteration
+/// of a `DMatrix` LU (nalgebra's `LU` on an `SMatrix` needs `DimMin` bounds that would leak
+/// into every caller).
 fn solve<const N: usize>(
     jac: &SMatrix<f64, N, N>,
     r: &SVector<f64, N>,
@@ -125,13 +132,43 @@ fn solve<const N: usize>(
     if jac.iter().any(|v| !v.is_finite()) {
         return Err(singular(0.0));
     }
-    // Dynamic storage: LU on a const-generic SMatrix needs `Const<N>: ToTypenum` bounds
-    // that would leak into every caller.
-    let lu = DMatrix::from_column_slice(N, N, jac.as_slice()).lu();
-    let u = lu.u();
+    let mut lu = *jac;
+    // The row swaps in the order made (nalgebra's `PermutationSequence`).
+    let mut swaps = [(0_usize, 0_usize); N];
+    let mut n_swaps = 0;
+    for i in 0..N {
+        let mut piv = i;
+        let mut big = lu[(i, i)].abs();
+        for k in i + 1..N {
+            let v = lu[(k, i)].abs();
+            if v > big {
+                big = v;
+                piv = k;
+            }
+        }
+        let diag = lu[(piv, i)];
+        if diag == 0.0 {
+            continue;
+        }
+        if piv != i {
+            swaps[n_swaps] = (i, piv);
+            n_swaps += 1;
+            lu.swap_rows(i, piv);
+        }
+        let inv_diag = 1.0 / diag;
+        for k in i + 1..N {
+            lu[(k, i)] *= inv_diag;
+        }
+        for c in i + 1..N {
+            let u = lu[(i, c)];
+            for k in i + 1..N {
+                lu[(k, c)] -= u * lu[(k, i)];
+            }
+        }
+    }
     let (mut lo, mut hi) = (f64::INFINITY, 0.0_f64);
     for i in 0..N {
-        let d = u[(i, i)].abs();
+        let d = lu[(i, i)].abs();
         lo = lo.min(d);
         hi = hi.max(d);
     }
@@ -139,7 +176,55 @@ fn solve<const N: usize>(
     if rcond <= N as f64 * f64::EPSILON {
         return Err(singular(rcond));
     }
-    let rhs = DVector::from_column_slice(r.as_slice());
-    let x = lu.solve(&rhs).ok_or_else(|| singular(0.0))?;
-    Ok(SVector::from_column_slice(x.as_slice()))
+    let mut x = *r;
+    for &(a, b) in &swaps[..n_swaps] {
+        x.swap_rows(a, b);
+    }
+    // L (unit diagonal), then U, by columns as nalgebra's triangular solves.
+    for i in 0..N.saturating_sub(1) {
+        let c = x[i];
+        for k in i + 1..N {
+            x[k] -= c * lu[(k, i)];
+        }
+    }
+    for i in (0..N).rev() {
+        let d = lu[(i, i)];
+        if d == 0.0 {
+            return Err(singular(0.0));
+        }
+        let c = x[i] / d;
+        x[i] = c;
+        for k in 0..i {
+            x[k] -= c * lu[(k, i)];
+        }
+    }
+    Ok(x)
+}
+
+#[cfg(test)]
+mod tests {
+    use nalgebra::{DMatrix, DVector, SMatrix, SVector};
+
+    /// The stack LU gives nalgebra's `DMatrix` LU solution bit for bit, pivoting included.
+    #[test]
+    fn stack_solve_is_nalgebras_lu_to_the_bit() {
+        let mut s: u64 = 12345;
+        let mut next = || {
+            s = s.wrapping_mul(6_364_136_223_846_793_005).wrapping_add(1442695040888963407);
+            ((s >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
+        };
+        for case in 0..500 {
+            let mut a = SMatrix::<f64, 4, 4>::from_fn(|_, _| next() * 10f64.powi((case % 7) - 3));
+            if case % 5 == 0 {
+                a[(0, 0)] = 0.0; // a pivot that must be swapped
+            }
+            let r = SVector::<f64, 4>::from_fn(|_, _| next());
+            let lu = DMatrix::from_column_slice(4, 4, a.as_slice()).lu();
+            let want = lu.solve(&DVector::from_column_slice(r.as_slice())).unwrap();
+            let got = super::solve(&a, &r).unwrap();
+            for i in 0..4 {
+                assert_eq!(got[i].to_bits(), want[i].to_bits(), "case {case}, {i}");
+            }
+        }
+    }
 }

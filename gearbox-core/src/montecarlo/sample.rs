@@ -42,8 +42,10 @@ use crate::ode::ode45::ode45;
 use crate::ode::rodas::rodas;
 use crate::ode::system::Plant;
 use crate::signal::Signal;
-use crate::step_metrics::report as report_metrics;
-use crate::step_metrics::{StepInfoOptions, stepinfo};
+use crate::step_metrics::StepInfoOptions;
+use crate::step_metrics::check_samples;
+use crate::step_metrics::report::peak_period;
+use crate::step_metrics::stepinfo::stepinfo_checked;
 
 /// The step metrics of a sample, in the order of its row (see the module documentation).
 pub const STEP_QUANTITIES: [&str; 7] = [
@@ -204,17 +206,22 @@ pub fn evaluate<M: Model<N>, const N: usize>(
         None => model.output(k, p, &step_eq.x.data.0[0]),
     };
     out[0] = y_final;
-    if let Ok(s) = stepinfo(t, y, y_final, &StepInfoOptions::default()) {
-        out[1..6].copy_from_slice(&[
-            s.rise_time,
-            s.settling_time,
-            s.overshoot,
-            s.peak,
-            s.peak_time,
-        ]);
-    }
-    if let Ok(r) = report_metrics(t, y) {
-        out[6] = r.period;
+    // `stepinfo` and the report's `period`, the samples checked once for both, no allocation
+    // (the same values as `stepinfo(t, y, …)` and `report(t, y).period`).
+    if check_samples(t, y, "Monte Carlo step metrics").is_ok() {
+        if let Ok(s) = stepinfo_checked(t, y, y_final, &StepInfoOptions::default()) {
+            out[1..6].copy_from_slice(&[
+                s.rise_time,
+                s.settling_time,
+                s.overshoot,
+                s.peak,
+                s.peak_time,
+            ]);
+        }
+        // `report` needs the mean of the last 11 samples.
+        if y.len() >= 11 {
+            out[6] = peak_period(t, y);
+        }
     }
     // The operating point and its modes.
     let x = if spec.at == spec.step {

@@ -59,3 +59,37 @@ pub fn report(t: &[f64], y: &[f64]) -> Result<ReportMetrics, AnalysisError> {
         peak_values,
     })
 }
+
+/// The `period` of [`report`] (the mean spacing of the [`findpeaks`] maxima, NaN for fewer
+/// than two) on samples already through `check_samples`, without building the peak lists:
+/// the same peaks in the same order, the spacings summed from the first as `report` sums
+/// them.
+pub(crate) fn peak_period(t: &[f64], y: &[f64]) -> f64 {
+    // findpeaks: the first sample of each run of equal values; a peak is a run higher than
+    // both neighbouring runs.
+    let (mut a, mut b): (Option<usize>, Option<usize>) = (None, None);
+    let mut last_peak: Option<f64> = None;
+    let (mut sum, mut count) = (0.0_f64, 0_usize);
+    for (i, &v) in y.iter().enumerate() {
+        if i != 0 && v == y[i - 1] {
+            continue;
+        }
+        if let (Some(ia), Some(ib)) = (a, b)
+            && y[ib] > y[ia]
+            && y[ib] > v
+        {
+            if let Some(tp) = last_peak {
+                let d = t[ib] - tp;
+                sum = if count == 0 { d } else { sum + d };
+                count += 1;
+            }
+            last_peak = Some(t[ib]);
+        }
+        (a, b) = (b, Some(i));
+    }
+    if count == 0 {
+        f64::NAN
+    } else {
+        sum / count as f64
+    }
+}

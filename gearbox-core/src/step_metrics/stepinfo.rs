@@ -68,8 +68,24 @@ pub fn stepinfo(
     y_final: f64,
     opts: &StepInfoOptions,
 ) -> Result<StepInfo, AnalysisError> {
-    const CTX: &str = "stepinfo";
     check_samples(t, y, CTX)?;
+    stepinfo_checked(t, y, y_final, opts)
+}
+
+const CTX: &str = "stepinfo";
+
+/// [`stepinfo`] on samples already through `check_samples` (the Monte Carlo sample checks
+/// them once for this and [`peak_period`](super::report::peak_period)).
+///
+/// The normalised output `(y − y_init)/(y_final − y_init)` and the error `|y − y_final|` are
+/// recomputed where needed rather than stored (the same expressions, so the same values; no
+/// allocation).
+pub(crate) fn stepinfo_checked(
+    t: &[f64],
+    y: &[f64],
+    y_final: f64,
+    opts: &StepInfoOptions,
+) -> Result<StepInfo, AnalysisError> {
     let bad = |name, reason: String| AnalysisError::InvalidArgument {
         name,
         context: CTX,
@@ -105,15 +121,15 @@ pub fn stepinfo(
     let t0 = t[0];
     let y0 = opts.y_init;
     let span = y_final - y0;
-    let ynorm: Vec<f64> = y.iter().map(|&v| (v - y0) / span).collect();
+    let ynorm = |i: usize| (y[i] - y0) / span;
 
     // Rise: first upward crossings of the normalised limits.
     let first_crossing = |level: f64| -> Option<(usize, f64)> {
-        if ynorm[0] >= level {
+        if ynorm(0) >= level {
             return Some((0, t[0]));
         }
-        (1..ynorm.len()).find(|&i| ynorm[i] >= level).map(|i| {
-            let (a, b) = (ynorm[i - 1], ynorm[i]);
+        (1..y.len()).find(|&i| ynorm(i) >= level).map(|i| {
+            let (a, b) = (ynorm(i - 1), ynorm(i));
             (i, t[i - 1] + (t[i] - t[i - 1]) * (level - a) / (b - a))
         })
     };
@@ -133,23 +149,23 @@ pub fn stepinfo(
     };
 
     // Settling and transient: the last exit from a band around y_final.
-    let err: Vec<f64> = y.iter().map(|&v| (v - y_final).abs()).collect();
+    let err = |i: usize| (y[i] - y_final).abs();
     let last_exit = |band: f64| -> f64 {
-        match err.iter().rposition(|&e| e > band) {
+        match (0..y.len()).rposition(|i| err(i) > band) {
             None => 0.0,
-            Some(i) if i + 1 == err.len() => f64::NAN,
+            Some(i) if i + 1 == y.len() => f64::NAN,
             Some(i) => {
-                let (a, b) = (err[i], err[i + 1]);
+                let (a, b) = (err(i), err(i + 1));
                 t[i] + (t[i + 1] - t[i]) * (a - band) / (a - b) - t0
             }
         }
     };
     let settling_time = last_exit(st * span.abs());
-    let emax = err.iter().copied().fold(0.0, f64::max);
+    let emax = (0..y.len()).map(err).fold(0.0, f64::max);
     let transient_time = last_exit(st * emax);
 
-    let max_norm = ynorm.iter().copied().fold(f64::NEG_INFINITY, f64::max);
-    let min_norm = ynorm.iter().copied().fold(f64::INFINITY, f64::min);
+    let max_norm = (0..y.len()).map(ynorm).fold(f64::NEG_INFINITY, f64::max);
+    let min_norm = (0..y.len()).map(ynorm).fold(f64::INFINITY, f64::min);
     let (ipk, peak) = y.iter().map(|&v| (v - y0).abs()).enumerate().fold(
         (0, f64::NEG_INFINITY),
         |(bi, bv), (i, v)| {

@@ -227,3 +227,36 @@ fn accurate_metrics_monotone_and_errors() {
         Err(AnalysisError::NonFinite { .. })
     ));
 }
+
+/// The Monte Carlo sample's allocation-free routes give `report`'s period and `stepinfo`'s
+/// metrics bit for bit, on sequences with flat runs, plateaus and endpoint maxima.
+#[test]
+fn peak_period_and_checked_stepinfo_equal_the_public_routes() {
+    // A small LCG: reproducible sequences without a dependency.
+    let mut s: u64 = 0x9E37_79B9_7F4A_7C15;
+    let mut next = || {
+        s = s.wrapping_mul(6_364_136_223_846_793_005).wrapping_add(1);
+        (s >> 11) as f64 / (1u64 << 53) as f64
+    };
+    for case in 0..300 {
+        let n = 11 + case % 40;
+        let t: Vec<f64> = (0..n).map(|k| k as f64 * 0.1 + 0.003 * (k * k) as f64).collect();
+        let y: Vec<f64> = (0..n)
+            .map(|k| {
+                let v = (next() * 8.0).floor() / 4.0; // few levels: flat runs are common
+                if case % 3 == 0 { v + (k as f64 * 0.7).sin() } else { v }
+            })
+            .collect();
+        let period = report(&t, &y).unwrap().period;
+        let fast = report::peak_period(&t, &y);
+        assert!(
+            period.to_bits() == fast.to_bits(),
+            "case {case}: {period} vs {fast} on {y:?}"
+        );
+        let y_final = 0.5 + next();
+        let o = StepInfoOptions::default();
+        let a = stepinfo(&t, &y, y_final, &o).unwrap();
+        let b = stepinfo::stepinfo_checked(&t, &y, y_final, &o).unwrap();
+        assert_eq!(format!("{a:?}"), format!("{b:?}"), "case {case}");
+    }
+}

@@ -44,7 +44,11 @@ impl VariantVisitor for CentralDifferences<'_> {
     /// `R_i = Σ_k |A_ik| s_k` (the size of the row's linear variation over the sampled box),
     /// which is what `|A_ij − D_ij|·s_j` is compared with, except where `f` itself is far
     /// larger than its variation (a clutch's capacity under a large input): there the
-    /// rounding bound `8·eps·|f_i|/h_j` is added.
+    /// rounding bound `8·eps·|f_i|/h_j` is added. Where `f_i` is a small difference of large
+    /// terms (a governor's integral rate, `ki·e − (kp·e + I)·ki/kp`, with e of a thousand
+    /// rad/s) its rounding is that of the terms, not of `f_i`; the difference's own error is
+    /// then estimated as Richardson does, by `|D(h) − D(2h)|` (a factor 4 on it), which a
+    /// wrong derivative does not pass: it leaves `D(h)` and `D(2h)` equal and far from `A`.
     ///
     /// A switching model's natural `rhs` is not differentiable where a slip crosses zero
     /// (a clutch sticks there); both sides are taken in the fixed mode the state suggests
@@ -82,15 +86,24 @@ impl VariantVisitor for CentralDifferences<'_> {
             xm[j] -= h;
             let fp = f(&xp);
             let fm = f(&xm);
+            let (mut xp2, mut xm2) = (x, x);
+            xp2[j] += 2.0 * h;
+            xm2[j] -= 2.0 * h;
+            let (fp2, fm2) = (f(&xp2), f(&xm2));
             // The difference's own rounding error, where `f` is large beside its variation
             // (a clutch capacity of an input drawn large).
             let rounding = |i: usize| 8.0 * f64::EPSILON * fp[i].abs().max(fm[i].abs()) / h;
             for i in 0..N {
                 let d = (fp[i] - fm[i]) / (xp[j] - xm[j]);
+                let d2 = (fp2[i] - fm2[i]) / (xp2[j] - xm2[j]);
+                let estimate = 4.0 * (d - d2).abs();
                 let row: f64 = (0..N).map(|k| a[(i, k)].abs() * s[k]).sum();
                 prop_assert!(
                     (a[(i, j)] - d).abs() * s[j]
-                        <= 1e-7 * row + floor(i) + rounding(i) * s[j] + f64::MIN_POSITIVE,
+                        <= 1e-7 * row
+                            + floor(i)
+                            + (rounding(i) + estimate) * s[j]
+                            + f64::MIN_POSITIVE,
                     "{}/{}: ∂f[{}]/∂{}: dual {:e}, central difference {:e} (row scale {:e})",
                     M::TRAIN,
                     M::VARIANT,

@@ -210,7 +210,9 @@ mod tests {
     fn stack_solve_is_nalgebras_lu_to_the_bit() {
         let mut s: u64 = 12345;
         let mut next = || {
-            s = s.wrapping_mul(6_364_136_223_846_793_005).wrapping_add(1442695040888963407);
+            s = s
+                .wrapping_mul(6_364_136_223_846_793_005)
+                .wrapping_add(1442695040888963407);
             ((s >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
         };
         for case in 0..500 {

@@ -41,7 +41,11 @@ pub use stepinfo::{StepInfo, StepInfoOptions, stepinfo};
 use crate::error::{AnalysisError, check_finite};
 
 /// Samples `(t, y)` of one length, finite, at strictly increasing times.
-pub(crate) fn check_samples(t: &[f64], y: &[f64], context: &'static str) -> Result<(), AnalysisError> {
+pub(crate) fn check_samples(
+    t: &[f64],
+    y: &[f64],
+    context: &'static str,
+) -> Result<(), AnalysisError> {
     if t.len() != y.len() {
         return Err(AnalysisError::Dimension {
             context,

@@ -240,11 +240,17 @@ fn peak_period_and_checked_stepinfo_equal_the_public_routes() {
     };
     for case in 0..300 {
         let n = 11 + case % 40;
-        let t: Vec<f64> = (0..n).map(|k| k as f64 * 0.1 + 0.003 * (k * k) as f64).collect();
+        let t: Vec<f64> = (0..n)
+            .map(|k| k as f64 * 0.1 + 0.003 * (k * k) as f64)
+            .collect();
         let y: Vec<f64> = (0..n)
             .map(|k| {
                 let v = (next() * 8.0).floor() / 4.0; // few levels: flat runs are common
-                if case % 3 == 0 { v + (k as f64 * 0.7).sin() } else { v }
+                if case % 3 == 0 {
+                    v + (k as f64 * 0.7).sin()
+                } else {
+                    v
+                }
             })
             .collect();
         let period = report(&t, &y).unwrap().period;

@@ -3,8 +3,6 @@
 //! The gains, limits and time constants are values of the parameters; the reference and the
 //! availability are expressions of the parameters and inputs (signals).
 
-use std::collections::HashSet;
-
 use syn::Expr;
 
 use super::{Names, body_or_ground, field_value, fields};
@@ -28,13 +26,7 @@ const PROPERTIES: [&str; 11] = [
 ];
 
 pub(super) fn resolve(train: &mut Train, names: &Names, cx: &Ctxt) {
-    let mut seen: HashSet<String> = train
-        .elements
-        .iter()
-        .map(|e| e.name.clone())
-        .chain(train.treated.iter().map(|t| t.name.to_string()))
-        .chain(train.switches.iter().map(|s| s.name.clone()))
-        .collect();
+    let mut seen = super::declared_names(train);
     for item in &names.train.items {
         let Item::Governor(g) = item else { continue };
         let name = g.name.to_string();
@@ -170,20 +162,4 @@ fn signal_law(names: &Names, cx: &Ctxt, e: &Expr, what: &str) -> Option<UserLaw>
         var: None,
         body: e.clone(),
     })
-}
-
-/// Inputs that appear in a governor's reference or availability (they need not drive a body).
-pub(super) fn inputs_in_laws(train: &Train) -> HashSet<String> {
-    let inputs: HashSet<String> = train.inputs.iter().map(|i| i.name.to_string()).collect();
-    let mut used = HashSet::new();
-    for g in &train.governors {
-        for law in std::iter::once(&g.reference).chain(&g.availability) {
-            for id in expr::idents(&law.body) {
-                if inputs.contains(&id) {
-                    used.insert(id);
-                }
-            }
-        }
-    }
-    used
 }

@@ -38,6 +38,18 @@ use crate::model::{
     self, Body, Input, Param, ParamKind, SAMPLES, Torque, Train, Value, VariantDecl,
 };
 
+/// The names of the elements, gear sets and switching elements resolved so far: a new
+/// element's name must differ from them.
+fn declared_names(train: &Train) -> HashSet<String> {
+    train
+        .elements
+        .iter()
+        .map(|e| e.name.clone())
+        .chain(train.treated.iter().map(|t| t.name.to_string()))
+        .chain(train.switches.iter().map(|s| s.name.clone()))
+        .collect()
+}
+
 fn split_doc(docs: &[String]) -> (String, String) {
     let doc = docs.join(" ").trim().to_string();
     if let (Some(open), Some(close)) = (doc.rfind('['), doc.rfind(']'))
@@ -490,11 +502,26 @@ fn torques(train: &mut Train, names: &Names, cx: &Ctxt) {
             ),
         );
     }
-    let mut in_laws = switches::inputs_in_laws(train);
-    in_laws.extend(governors::inputs_in_laws(train));
-    for law in train.elements.iter().filter_map(|e| e.law.as_ref()) {
-        in_laws.extend(expr::idents(&law.body));
-    }
+    // What the laws read (a clutch's capacity, a governor's reference or availability, a
+    // friction law): an input read there need not drive a body.
+    let laws = train
+        .switches
+        .iter()
+        .flat_map(|s| [&s.kinetic, &s.holding].into_iter().flatten())
+        .chain(
+            train
+                .governors
+                .iter()
+                .flat_map(|g| std::iter::once(&g.reference).chain(&g.availability)),
+        )
+        .map(|law| &law.body)
+        .chain(
+            train
+                .elements
+                .iter()
+                .filter_map(|e| e.law.as_ref().map(|l| &l.body)),
+        );
+    let in_laws: HashSet<String> = laws.flat_map(expr::idents).collect();
     for (i, inp) in train.inputs.iter().enumerate() {
         if (any || governed)
             && !maybe_torque

@@ -2,8 +2,6 @@
 //! minus second) and torque capacities written as laws of the parameters, the inputs (a
 //! clutch pressure signal) and, for the kinetic capacity, the slip speed's magnitude.
 
-use std::collections::HashSet;
-
 use syn::Expr;
 
 use super::{Names, body_or_ground, fields};
@@ -14,12 +12,7 @@ use crate::model::{SwitchElem, SwitchKind, Train, UserLaw};
 use crate::sym::Sym;
 
 pub(super) fn resolve(train: &mut Train, names: &Names, cx: &Ctxt) {
-    let mut seen: HashSet<String> = train
-        .elements
-        .iter()
-        .map(|e| e.name.clone())
-        .chain(train.treated.iter().map(|t| t.name.to_string()))
-        .collect();
+    let mut seen = super::declared_names(train);
     for item in &names.train.items {
         let Item::Switch(s) = item else { continue };
         let name = s.name.to_string();
@@ -133,20 +126,4 @@ fn user_law(names: &Names, cx: &Ctxt, e: &Expr, closure_ok: bool, what: &str) ->
             })
         }
     }
-}
-
-/// Inputs that appear in a capacity law (they need not drive a body).
-pub(super) fn inputs_in_laws(train: &Train) -> HashSet<String> {
-    let inputs: HashSet<String> = train.inputs.iter().map(|i| i.name.to_string()).collect();
-    let mut used = HashSet::new();
-    for s in &train.switches {
-        for law in [&s.kinetic, &s.holding].into_iter().flatten() {
-            for id in expr::idents(&law.body) {
-                if inputs.contains(&id) {
-                    used.insert(id);
-                }
-            }
-        }
-    }
-    used
 }

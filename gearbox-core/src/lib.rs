@@ -141,7 +141,7 @@ pub use model::{
 
 // --- solvers ---
 pub use ode::dopri5::{Dopri5Options, dopri5, dopri5_observed};
-pub use ode::ode45::{Ode45Options, ode45, ode45_observed};
+pub use ode::ode45::{Ode45Options, ode45, ode45_observed, ode45_reusing};
 pub use ode::rodas::{RodasOptions, rodas, rodas_observed};
 pub use ode::rodas_sensitivity::{
     RodasSensitivityOptions, SensitivitySolution, SensitivitySystem, rodas_sensitivity,

@@ -398,11 +398,7 @@ impl VariantVisitor for Visit<'_> {
                 x.excitation
             );
         }
-        for (what, p) in [("table", &a.csv), ("diagram", &a.svg)] {
-            if let Some(p) = p {
-                outln!("  {what}: {}", p.display());
-            }
-        }
+        common::print_written(&[("table", &a.csv), ("diagram", &a.svg)]);
         Ok(())
     }
 }

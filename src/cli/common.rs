@@ -244,6 +244,16 @@ pub fn check_writable(flag: &str, path: &Path) -> Result<(), CliError> {
     Ok(())
 }
 
+/// The text report's last lines: each file written, `  WHAT: PATH`, those not asked for
+/// left out.
+pub fn print_written(files: &[(&str, &Option<std::path::PathBuf>)]) {
+    for (what, p) in files {
+        if let Some(p) = p {
+            outln!("  {what}: {}", p.display());
+        }
+    }
+}
+
 /// Write an output file atomically (see [`gearbox::output`]); failure is exit 1.
 pub fn write_file(path: &Path, bytes: &[u8]) -> Result<(), CliError> {
     gearbox::output::write_atomic(path, bytes).map_err(|e| CliError::Failed(e.to_string()))

@@ -348,11 +348,7 @@ impl VariantVisitor for Visit<'_> {
         for (f, t) in &bands {
             outln!("unstable band: {f:.2} – {t:.2} Hz (mesh frequency)");
         }
-        for (what, p) in [("table", &a.csv), ("chart", &a.svg)] {
-            if let Some(p) = p {
-                outln!("  {what}: {}", p.display());
-            }
-        }
+        common::print_written(&[("table", &a.csv), ("chart", &a.svg)]);
         Ok(())
     }
 }

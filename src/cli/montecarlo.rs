@@ -494,11 +494,7 @@ impl VariantVisitor for Visit<'_> {
                 s.count
             );
         }
-        for (what, p) in [("table", &a.csv), ("histograms", &a.svg)] {
-            if let Some(p) = p {
-                outln!("  {what}: {}", p.display());
-            }
-        }
+        common::print_written(&[("table", &a.csv), ("histograms", &a.svg)]);
         Ok(())
     }
 }

@@ -279,11 +279,7 @@ impl VariantVisitor for Visit<'_> {
                 h.phase
             );
         }
-        for (what, p) in [("samples", &a.csv), ("chart", &a.svg)] {
-            if let Some(p) = p {
-                outln!("  {what}: {}", p.display());
-            }
-        }
+        common::print_written(&[("samples", &a.csv), ("chart", &a.svg)]);
         Ok(())
     }
 }

@@ -492,11 +492,7 @@ impl VariantVisitor for Visit<'_> {
                 .join("  ");
             outln!("  {:>12.5e}  {und:<32}  {md}", p.value);
         }
-        for (what, p) in [("table", &a.csv), ("chart", &a.svg)] {
-            if let Some(p) = p {
-                outln!("  {what}: {}", p.display());
-            }
-        }
+        common::print_written(&[("table", &a.csv), ("chart", &a.svg)]);
         Ok(())
     }
 }

@@ -34,11 +34,12 @@ use crate::linear::modal::damped_modes;
 use crate::model::Model;
 use crate::model::derivatives::jacobian_x;
 use crate::model::params::{ParamError, ParamSet};
+use crate::ode::Solution;
 use crate::ode::SolveError;
 use crate::ode::dopri5::dopri5;
 #[cfg(doc)]
 use crate::ode::ode45::Ode45Options;
-use crate::ode::ode45::ode45;
+use crate::ode::ode45::{ode45, ode45_reusing};
 use crate::ode::rodas::rodas;
 use crate::ode::system::Plant;
 use crate::signal::Signal;
@@ -117,22 +118,25 @@ pub fn quantity_names<M: Model<N>, const N: usize>() -> Vec<String> {
 }
 
 /// Buffers a thread reuses from sample to sample.
-pub struct Scratch<M> {
+pub struct Scratch<M, const N: usize> {
     /// The plant of the step run; its `p` holds the sample's parameter values.
     pub plant: Plant<M>,
     /// The output at the run's points.
     y: Vec<f64>,
     /// The run's times (a switching model's, each switch time once).
     t: Vec<f64>,
+    /// The last ode45 run's solution, whose vectors the next run reuses.
+    run: Option<Solution<N>>,
 }
 
-impl<M: Copy> Scratch<M> {
+impl<M: Copy, const N: usize> Scratch<M, N> {
     /// Buffers for `model` with the parameter values `p` and the step's inputs.
     pub fn new(model: M, p: Vec<f64>, spec: &StepSpec) -> Self {
         Scratch {
             plant: Plant::new(model, p, spec.step.clone()),
             y: Vec::new(),
             t: Vec::new(),
+            run: None,
         }
     }
 }
@@ -143,7 +147,7 @@ impl<M: Copy> Scratch<M> {
 /// Errors: [`SampleError`], naming the stage that failed; `out` is then unspecified.
 pub fn evaluate<M: Model<N>, const N: usize>(
     spec: &StepSpec,
-    scratch: &mut Scratch<M>,
+    scratch: &mut Scratch<M, N>,
     out: &mut [f64],
 ) -> Result<(), SampleError> {
     out.fill(f64::NAN);
@@ -160,13 +164,18 @@ pub fn evaluate<M: Model<N>, const N: usize>(
     let x_end = if M::SWITCHES.is_empty() {
         let (plant, x0) = (&scratch.plant, SVector::zeros());
         let sol = match &spec.method {
-            Method::Ode45(o) => ode45(plant, 0.0, spec.t_end, x0, o)?,
+            Method::Ode45(o) => match scratch.run.take() {
+                Some(last) => ode45_reusing(plant, 0.0, spec.t_end, x0, o, last)?,
+                None => ode45(plant, 0.0, spec.t_end, x0, o)?,
+            },
             Method::Dopri5(o) => dopri5(plant, 0.0, spec.t_end, x0, o)?,
             Method::Rodas(o) => rodas(plant, 0.0, spec.t_end, x0, o)?,
         };
         y.extend(sol.x.iter().map(|x| model.output(k, p, &x.data.0[0])));
         t.extend_from_slice(&sol.t);
-        sol.x.last().copied().unwrap_or_else(SVector::zeros)
+        let x_end = sol.x.last().copied().unwrap_or_else(SVector::zeros);
+        scratch.run = Some(sol);
+        x_end
     } else {
         let signals: Vec<Signal> = spec.step.iter().map(|&v| Signal::Constant(v)).collect();
         let opts = SimOptions {

@@ -54,7 +54,11 @@ impl Summary {
         Self::of_vec(&mut v)
     }
 
-    /// As [`Summary::of`] on values that are already finite; sorts `v` in place.
+    /// As [`Summary::of`] on values that are already finite; reorders `v` in place.
+    ///
+    /// The mean and the deviations are summed in the order of `v`; the extremes and the
+    /// percentiles are order statistics found by selection (`select_nth_unstable`, linear
+    /// time), not by a sort: they are the sorted values' entries exactly.
     pub fn of_vec(v: &mut [f64]) -> Summary {
         let n = v.len();
         if n == 0 {
@@ -69,23 +73,40 @@ impl Summary {
                 p95: f64::NAN,
             };
         }
-        v.sort_unstable_by(f64::total_cmp);
         let mean = v.iter().sum::<f64>() / n as f64;
         let std = if n > 1 {
             (v.iter().map(|x| (x - mean) * (x - mean)).sum::<f64>() / (n - 1) as f64).sqrt()
         } else {
             f64::NAN
         };
+        let (min, max) = v
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &x| {
+                (lo.min(x), hi.max(x))
+            });
         Summary {
             count: n,
             mean,
             std,
-            min: v[0],
-            max: v[n - 1],
-            p5: percentile(v, 0.05),
-            p50: percentile(v, 0.5),
-            p95: percentile(v, 0.95),
+            min,
+            max,
+            p5: percentile_selected(v, 0.05),
+            p50: percentile_selected(v, 0.5),
+            p95: percentile_selected(v, 0.95),
         }
+    }
+}
+
+/// [`percentile`] of unsorted finite values (at least one), the two order statistics it
+/// needs found by selection; reorders `v`.
+fn percentile_selected(v: &mut [f64], p: f64) -> f64 {
+    let n = v.len();
+    let h = (n - 1) as f64 * p.clamp(0.0, 1.0);
+    let k = (h.floor() as usize).min(n - 1);
+    let (_, &mut xk, above) = v.select_nth_unstable_by(k, f64::total_cmp);
+    match above.iter().copied().min_by(f64::total_cmp) {
+        Some(next) if k + 1 < n => xk + (h - k as f64) * (next - xk),
+        _ => xk,
     }
 }
 
@@ -109,5 +130,26 @@ mod tests {
         assert!(one.std.is_nan());
         assert_eq!(Summary::of([f64::NAN]).count, 0);
         assert_eq!(percentile(&[1.0, 2.0], 1.0), 2.0);
+    }
+
+    #[test]
+    fn selected_percentiles_are_the_sorted_ones() {
+        // Against the definition on the sorted values, with ties and every length up to 60.
+        let mut s: u64 = 0x9E37_79B9_7F4A_7C15;
+        for n in 1..=60 {
+            let v: Vec<f64> = (0..n)
+                .map(|_| {
+                    s = s.wrapping_mul(6_364_136_223_846_793_005).wrapping_add(1);
+                    ((s >> 40) % 17) as f64 - 8.0
+                })
+                .collect();
+            let mut sorted = v.clone();
+            sorted.sort_by(f64::total_cmp);
+            let sum = Summary::of(v.iter().copied());
+            assert_eq!((sum.min, sum.max), (sorted[0], sorted[n - 1]), "n = {n}");
+            for (p, got) in [(0.05, sum.p5), (0.5, sum.p50), (0.95, sum.p95)] {
+                assert_eq!(got, percentile(&sorted, p), "n = {n}, p = {p}");
+            }
+        }
     }
 }

@@ -19,7 +19,7 @@ use super::sample::{SampleError, Scratch, StepSpec, evaluate, quantity_names, ro
 use super::statistics::Summary;
 use crate::model::Model;
 use crate::model::params::{ParamError, ParamSet};
-use crate::parallel::map_blocks;
+use crate::parallel::{map_blocks, map_chunks};
 
 /// One varied parameter.
 #[derive(Clone, Debug, PartialEq)]
@@ -272,20 +272,31 @@ pub fn monte_carlo<M: Model<N>, const N: usize>(
     for i in 0..n {
         values.extend(keep.iter().map(|&j| all[i * w + j]));
     }
-    let mut column = Vec::with_capacity(n);
-    let mut summary = |data: &[f64], width: usize, j: usize| {
-        column.clear();
-        column.extend(
-            data.iter()
-                .skip(j)
-                .step_by(width)
-                .copied()
-                .filter(|x| x.is_finite()),
-        );
-        Summary::of_vec(&mut column)
-    };
-    let stats = (0..nk).map(|j| summary(&values, nk, j)).collect();
-    let param_stats = (0..nv).map(|j| summary(&draws, nv, j)).collect();
+    // The summaries of the quantities' and the draws' columns, the columns shared out
+    // among the threads (each column's summary is computed on one thread, in one order).
+    let summaries = map_chunks(nk + nv, opts.threads, |cols| {
+        let mut column = Vec::with_capacity(n);
+        cols.map(|c| {
+            let (data, width, j) = if c < nk {
+                (&values, nk, c)
+            } else {
+                (&draws, nv, c - nk)
+            };
+            column.clear();
+            column.extend(
+                data.iter()
+                    .skip(j)
+                    .step_by(width)
+                    .copied()
+                    .filter(|x| x.is_finite()),
+            );
+            Summary::of_vec(&mut column)
+        })
+        .collect::<Vec<_>>()
+    });
+    let mut summaries = summaries.into_iter().flatten();
+    let stats = summaries.by_ref().take(nk).collect();
+    let param_stats = summaries.collect();
     Ok(MonteCarlo {
         params: vary.iter().map(|v| M::Params::INFO[v.index].name).collect(),
         names,

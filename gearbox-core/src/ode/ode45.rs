@@ -165,6 +165,38 @@ pub fn ode45_observed<S: OdeSystem<N>, O: StepObserver<N>, const N: usize>(
     opts: &Ode45Options,
     observer: &mut O,
 ) -> Result<Solution<N>, SolveError> {
+    run(sys, t0, tf, x0, opts, observer, Vec::new(), Vec::new())
+}
+
+/// [`ode45`] with its output written into the vectors of `reuse`, an earlier run's solution
+/// whose contents are discarded: a loop of runs (a Monte Carlo study) allocates its output
+/// once, at the size of its longest run. The result is exactly [`ode45`]'s.
+///
+/// # Errors
+/// As [`ode45`].
+pub fn ode45_reusing<S: OdeSystem<N>, const N: usize>(
+    sys: &S,
+    t0: f64,
+    tf: f64,
+    x0: SVector<f64, N>,
+    opts: &Ode45Options,
+    reuse: Solution<N>,
+) -> Result<Solution<N>, SolveError> {
+    run(sys, t0, tf, x0, opts, &mut NoObserver, reuse.t, reuse.x)
+}
+
+/// The body of [`ode45_observed`], its output pushed onto `tout` and `yout` (cleared first).
+#[allow(clippy::too_many_arguments)]
+fn run<S: OdeSystem<N>, O: StepObserver<N>, const N: usize>(
+    sys: &S,
+    t0: f64,
+    tf: f64,
+    x0: SVector<f64, N>,
+    opts: &Ode45Options,
+    observer: &mut O,
+    mut tout: Vec<f64>,
+    mut yout: Vec<SVector<f64, N>>,
+) -> Result<Solution<N>, SolveError> {
     check_common(t0, tf, &x0, opts.rtol, opts.atol, opts.max_steps)?;
     check_step_option("max_step", opts.max_step)?;
     check_step_option("initial_step", opts.initial_step)?;
@@ -192,8 +224,10 @@ pub fn ode45_observed<S: OdeSystem<N>, O: StepObserver<N>, const N: usize>(
     let mut y = x0;
     // Room for a typical run (the report's take 61–89 steps) without regrowing.
     let cap = 1 + refine * 128;
-    let mut tout = Vec::with_capacity(cap);
-    let mut yout = Vec::with_capacity(cap);
+    tout.clear();
+    yout.clear();
+    tout.reserve(cap);
+    yout.reserve(cap);
     tout.push(t0);
     yout.push(x0);
     let mut dense = opts.dense_output.then(DenseOutput::for_run);

@@ -20,7 +20,7 @@
 //! is (up to rounding) the exact derivative of the computed `x(t1)` with respect to `x0`
 //! for a fixed step sequence, which is what makes Newton converge quadratically.
 
-use nalgebra::{DMatrix, DVector, SVector};
+use nalgebra::{DMatrix, SVector};
 
 use crate::ode::SolveError;
 use crate::ode::dormand_prince::{A2, A3, A4, A5, A6, B, C, E};
@@ -65,49 +65,57 @@ pub(crate) fn flow_with_monodromy<S: OdeSystem<N>, const N: usize>(
             what: format!("the span [{t0}, {t1}] must be finite with t1 > t0"),
         });
     }
-    let mut y = DVector::zeros(N + N * N);
-    y.rows_mut(0, N).copy_from(x0);
+    let mut y = vec![0.0; N + N * N];
+    y[..N].copy_from_slice(x0.as_slice());
     for i in 0..N {
         y[N + i * N + i] = 1.0;
     }
-    let y = integrate(|t, y| augmented_rhs(sys, t, y), t0, y, t1, N, opts)?;
+    let y = integrate(
+        |t, y, out| augmented_rhs(sys, t, y, out),
+        t0,
+        y,
+        t1,
+        N,
+        opts,
+    )?;
     let x = SVector::from_fn(|i, _| y[i]);
-    let phi = DMatrix::from_column_slice(N, N, &y.as_slice()[N..]);
+    let phi = DMatrix::from_column_slice(N, N, &y[N..]);
     Ok(Flow { x, phi })
 }
 
-/// `(f(t, x), J(t, x)·Φ)` for `y = (x, vec Φ)`.
-fn augmented_rhs<S: OdeSystem<N>, const N: usize>(
-    sys: &S,
-    t: f64,
-    y: &DVector<f64>,
-) -> DVector<f64> {
+/// `out = (f(t, x), J(t, x)·Φ)` for `y = (x, vec Φ)`.
+fn augmented_rhs<S: OdeSystem<N>, const N: usize>(sys: &S, t: f64, y: &[f64], out: &mut [f64]) {
     let x = SVector::<f64, N>::from_fn(|i, _| y[i]);
     let f = sys.rhs(t, &x);
     let j = sys.jacobian(t, &x);
-    let mut out = DVector::zeros(N + N * N);
-    out.rows_mut(0, N).copy_from(&f);
+    out[..N].copy_from_slice(f.as_slice());
     // Column c of J·Φ is J·Φ[:, c]; Φ is stored column-major after x.
     for c in 0..N {
         let col = SVector::<f64, N>::from_fn(|i, _| y[N + c * N + i]);
-        out.rows_mut(N + c * N, N).copy_from(&(j * col));
+        out[N + c * N..N + (c + 1) * N].copy_from_slice((j * col).as_slice());
     }
-    out
 }
 
-/// `y + h Σⱼ aⱼ kⱼ`.
-fn combine(y: &DVector<f64>, h: f64, a: &[f64], k: &[DVector<f64>]) -> DVector<f64> {
-    let mut out = y.clone();
+/// `out = y + h Σⱼ aⱼ kⱼ`, the terms added one stage after another (as `axpy` does).
+fn combine(out: &mut [f64], y: &[f64], h: f64, a: &[f64], k: &[Vec<f64>]) {
+    out.copy_from_slice(y);
+    add_stages(out, h, a, k);
+}
+
+/// `out += h Σⱼ aⱼ kⱼ` over the nonzero `aⱼ`, one stage after another.
+fn add_stages(out: &mut [f64], h: f64, a: &[f64], k: &[Vec<f64>]) {
     for (aj, kj) in a.iter().zip(k) {
         if *aj != 0.0 {
-            out.axpy(h * aj, kj, 1.0);
+            let ha = h * aj;
+            for (o, kv) in out.iter_mut().zip(kj) {
+                *o += ha * kv;
+            }
         }
     }
-    out
 }
 
 /// DOPRI5's error norm `sqrt(Σ (eᵢ/skᵢ)² / n)`, `skᵢ = atol + rtol·max(|yᵢ|, |y_newᵢ|)`.
-fn error_norm(err: &DVector<f64>, y: &DVector<f64>, y_new: &DVector<f64>, o: &FlowOptions) -> f64 {
+fn error_norm(err: &[f64], y: &[f64], y_new: &[f64], o: &FlowOptions) -> f64 {
     let n = err.len().max(1) as f64;
     let sum: f64 = (0..err.len())
         .map(|i| {
@@ -119,7 +127,7 @@ fn error_norm(err: &DVector<f64>, y: &DVector<f64>, y_new: &DVector<f64>, o: &Fl
 }
 
 /// RMS of `v/sk` with `skᵢ = atol + rtol·|yᵢ|` over the first `n` components.
-fn scaled_rms(v: &DVector<f64>, y: &DVector<f64>, n: usize, o: &FlowOptions) -> f64 {
+fn scaled_rms(v: &[f64], y: &[f64], n: usize, o: &FlowOptions) -> f64 {
     let sum: f64 = (0..n)
         .map(|i| (v[i] / (o.atol + o.rtol * y[i].abs())).powi(2))
         .sum();
@@ -128,24 +136,30 @@ fn scaled_rms(v: &DVector<f64>, y: &DVector<f64>, n: usize, o: &FlowOptions) -> 
 
 /// Adaptive Dormand–Prince 5(4) from `t0` to `t1 > t0` (see the module documentation); the
 /// first `n_state` components of `y` are the state, which the initial step is chosen for.
+/// `f(t, y, out)` writes the derivative into `out`. The stages, the trial solution and the
+/// error live in buffers allocated once for the run.
 fn integrate<F>(
     mut f: F,
     t0: f64,
-    mut y: DVector<f64>,
+    mut y: Vec<f64>,
     t1: f64,
     n_state: usize,
     o: &FlowOptions,
-) -> Result<DVector<f64>, SolveError>
+) -> Result<Vec<f64>, SolveError>
 where
-    F: FnMut(f64, &DVector<f64>) -> DVector<f64>,
+    F: FnMut(f64, &[f64], &mut [f64]),
 {
+    let m = y.len();
     let span = t1 - t0;
     let hmax = o.max_step.unwrap_or(span).min(span);
-    let mut k1 = f(t0, &y);
-    if !k1.iter().all(|v| v.is_finite()) || !y.iter().all(|v| v.is_finite()) {
+    // k[0] is the step's first stage (the last step's FSAL stage), k[6] its last.
+    let mut k: Vec<Vec<f64>> = (0..7).map(|_| vec![0.0; m]).collect();
+    let (mut ys, mut y_new, mut err) = (vec![0.0; m], vec![0.0; m], vec![0.0; m]);
+    f(t0, &y, &mut k[0]);
+    if !k[0].iter().all(|v| v.is_finite()) || !y.iter().all(|v| v.is_finite()) {
         return Err(SolveError::NonFinite { t: t0, steps: 0 });
     }
-    let mut h = initial_step(&mut f, t0, &y, &k1, n_state, hmax, o);
+    let mut h = initial_step(&mut f, t0, &y, &k[0], n_state, hmax, o);
     let mut t = t0;
     let (mut attempts, mut steps, mut nonfinite) = (0usize, 0usize, 0usize);
     let mut last_rejected = false;
@@ -161,23 +175,18 @@ where
             return Err(SolveError::StepSizeTooSmall { t, h: h_try });
         }
         let t_new = if last { t1 } else { t + h_try };
-        let mut k: Vec<DVector<f64>> = Vec::with_capacity(7);
-        k.push(k1.clone());
         for (s, a) in [&A2[..], &A3[..], &A4[..], &A5[..], &A6[..]]
             .into_iter()
             .enumerate()
         {
-            let ys = combine(&y, h_try, a, &k);
-            k.push(f(t + C[s + 1] * h_try, &ys));
+            let (done, next) = k.split_at_mut(s + 1);
+            combine(&mut ys, &y, h_try, a, done);
+            f(t + C[s + 1] * h_try, &ys, &mut next[0]);
         }
-        let y_new = combine(&y, h_try, &B[..6], &k);
-        k.push(f(t_new, &y_new));
-        let mut err = DVector::zeros(y.len());
-        for (ej, kj) in E.iter().zip(&k) {
-            if *ej != 0.0 {
-                err.axpy(h_try * ej, kj, 1.0);
-            }
-        }
+        combine(&mut y_new, &y, h_try, &B[..6], &k[..6]);
+        f(t_new, &y_new, &mut k[6]);
+        err.fill(0.0);
+        add_stages(&mut err, h_try, &E, &k);
         let e = error_norm(&err, &y, &y_new, o);
         if !e.is_finite() || !k[6].iter().all(|v| v.is_finite()) {
             nonfinite += 1;
@@ -195,8 +204,8 @@ where
         };
         if e <= 1.0 {
             t = t_new;
-            y = y_new;
-            k1 = k.swap_remove(6);
+            core::mem::swap(&mut y, &mut y_new);
+            k.swap(0, 6);
             steps += 1;
             let grow = if last_rejected { fac.min(1.0) } else { fac };
             h = (h_try * grow).min(hmax);
@@ -213,14 +222,14 @@ where
 fn initial_step<F>(
     f: &mut F,
     t0: f64,
-    y: &DVector<f64>,
-    f0: &DVector<f64>,
+    y: &[f64],
+    f0: &[f64],
     n: usize,
     hmax: f64,
     o: &FlowOptions,
 ) -> f64
 where
-    F: FnMut(f64, &DVector<f64>) -> DVector<f64>,
+    F: FnMut(f64, &[f64], &mut [f64]),
 {
     let d0 = scaled_rms(y, y, n, o);
     let d1 = scaled_rms(f0, y, n, o);
@@ -230,10 +239,14 @@ where
         0.01 * d0 / d1
     }
     .min(hmax);
-    let mut y1 = y.clone();
-    y1.axpy(h0, f0, 1.0);
-    let f1 = f(t0 + h0, &y1);
-    let d2 = scaled_rms(&(&f1 - f0), y, n, o) / h0;
+    let mut y1 = y.to_vec();
+    for (v, d) in y1.iter_mut().zip(f0) {
+        *v += h0 * d;
+    }
+    let mut f1 = vec![0.0; y.len()];
+    f(t0 + h0, &y1, &mut f1);
+    let diff: Vec<f64> = f1.iter().zip(f0).map(|(a, b)| a - b).collect();
+    let d2 = scaled_rms(&diff, y, n, o) / h0;
     let h1 = if d1.max(d2) <= 1e-15 || !d2.is_finite() {
         (h0 * 1e-3).max(1e-6)
     } else {

@@ -164,8 +164,20 @@ pub(crate) fn stepinfo_checked(
     let emax = (0..y.len()).map(err).fold(0.0, f64::max);
     let transient_time = last_exit(st * emax);
 
-    let max_norm = (0..y.len()).map(ynorm).fold(f64::NEG_INFINITY, f64::max);
-    let min_norm = (0..y.len()).map(ynorm).fold(f64::INFINITY, f64::min);
+    // `v ↦ (v − y0)/span` is monotone in floating point too (a subtraction of a constant
+    // and a division by one are), so the extremes of the normalised output are the
+    // normalised extremes of y, swapped when the step is downward: two divisions, not 2n.
+    let (y_lo, y_hi) = y
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &v| {
+            (lo.min(v), hi.max(v))
+        });
+    let norm = |v: f64| (v - y0) / span;
+    let (max_norm, min_norm) = if span > 0.0 {
+        (norm(y_hi), norm(y_lo))
+    } else {
+        (norm(y_lo), norm(y_hi))
+    };
     let (ipk, peak) = y.iter().map(|&v| (v - y0).abs()).enumerate().fold(
         (0, f64::NEG_INFINITY),
         |(bi, bv), (i, v)| {

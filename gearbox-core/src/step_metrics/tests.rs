@@ -266,3 +266,46 @@ fn peak_period_and_checked_stepinfo_equal_the_public_routes() {
         assert_eq!(format!("{a:?}"), format!("{b:?}"), "case {case}");
     }
 }
+
+#[test]
+fn overshoot_and_undershoot_are_the_extremes_of_the_normalised_output() {
+    // By definition, sample by sample: max and min over k of (y_k − y_init)/(y_final −
+    // y_init), for upward and downward steps and a nonzero y_init, on irregular sequences.
+    let mut s: u64 = 0x2545_F491_4F6C_DD1D;
+    let mut next = || {
+        s = s.wrapping_mul(6_364_136_223_846_793_005).wrapping_add(1);
+        (s >> 11) as f64 / (1u64 << 53) as f64
+    };
+    for case in 0..400 {
+        let n = 2 + case % 50;
+        let t = ts(n, 0.05);
+        let (y_init, y_final) = match case % 4 {
+            0 => (0.0, 1.0),
+            1 => (0.0, -2.5),
+            2 => (0.3, 0.3 + 1e-3),
+            _ => (-1.7, -4.1),
+        };
+        let span = y_final - y_init;
+        let y: Vec<f64> = (0..n)
+            .map(|_| y_init + span * (1.6 * next() - 0.3))
+            .collect();
+        let o = StepInfoOptions {
+            y_init,
+            ..Default::default()
+        };
+        let info = stepinfo(&t, &y, y_final, &o).unwrap();
+        let norm: Vec<f64> = y.iter().map(|v| (v - y_init) / span).collect();
+        let max = norm.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+        let min = norm.iter().copied().fold(f64::INFINITY, f64::min);
+        assert_eq!(
+            info.overshoot,
+            100.0 * (max - 1.0).max(0.0) + 0.0,
+            "case {case}"
+        );
+        assert_eq!(
+            info.undershoot,
+            100.0 * (-min).max(0.0) + 0.0,
+            "case {case}"
+        );
+    }
+}

@@ -97,10 +97,18 @@ pub fn bind(name: &str, s: &Sym) -> TokenStream {
 }
 
 pub fn prelude(train: &Train, v: &Variant) -> Prelude {
+    // One length check for the whole slice (`p[..NP]`), so that the reads below, at
+    // constant indices under its length, need none: the rhs would otherwise test the length
+    // before every read, each test a branch to its own panic.
+    let np = train.params.len();
     let params = train.params.iter().enumerate().map(|(i, p)| {
         let n = &p.name;
         quote!(let #n: D = p[#i];)
     });
+    let params = (np > 0)
+        .then(|| quote!(let p = &p[..#np];))
+        .into_iter()
+        .chain(params);
     let values = train
         .values
         .iter()
@@ -112,10 +120,15 @@ pub fn prelude(train: &Train, v: &Variant) -> Prelude {
             let span = val.span;
             quote::quote_spanned!(span=> let #id: D = #code;)
         });
+    let nu = train.inputs.len();
     let inputs = train.inputs.iter().enumerate().map(|(i, _)| {
         let id = format_ident!("__u{}", i);
         quote!(let #id: D = u[#i];)
     });
+    let inputs = (nu > 0)
+        .then(|| quote!(let u = &u[..#nu];))
+        .into_iter()
+        .chain(inputs);
     // By name too, those a friction law reads (a coefficient as a signal).
     let law_inputs = super::governor::inputs_of_laws(train);
     let inputs = inputs.chain(law_inputs.into_iter().map(|i| {

@@ -39,7 +39,11 @@ pub fn workloads() -> Vec<Workload> {
         v.push(Workload {
             name: "rhs_rigid",
             what: "one f64 right-hand side of the rigid tiltrotor",
-            run: Box::new(move || Rigid.rhs(black_box(&p), black_box(&q), black_box(&[2.0]))[2]),
+            // The whole result through black_box: a closure reading one entry lets the
+            // optimiser drop the others' work when it inlines the call.
+            run: Box::new(move || {
+                black_box(Rigid.rhs(black_box(&p), black_box(&q), black_box(&[2.0])))[2]
+            }),
         });
     }
     {
@@ -64,7 +68,9 @@ pub fn workloads() -> Vec<Workload> {
             name: "jacobian_rigid",
             what: "the exact dual-number 3×3 Jacobian of the rigid tiltrotor",
             run: Box::new(move || {
-                jacobian_x(&Rigid, black_box(&p), black_box(&x), black_box(&[2.0])).1[(2, 2)]
+                // All nine entries kept (see rhs_rigid).
+                black_box(jacobian_x(&Rigid, black_box(&p), black_box(&x), black_box(&[2.0])).1)
+                    [(2, 2)]
             }),
         });
     }

@@ -212,6 +212,8 @@ fn run<S: OdeSystem<N>, O: StepObserver<N>, const N: usize>(
         .abs()
         .min(opts.max_step.unwrap_or(default_hmax).abs());
     let refine = opts.refine.max(1);
+    // MATLAB's S = (1:Refine−1)/Refine, computed once.
+    let fractions: Vec<f64> = (1..refine).map(|j| j as f64 / refine as f64).collect();
 
     let mut stats = Stats::default();
     let f0 = sys.rhs(t0, &x0);
@@ -322,8 +324,8 @@ fn run<S: OdeSystem<N>, O: StepObserver<N>, const N: usize>(
         let stop = observe(observer, piece.as_ref())?;
 
         /* Output: refine − 1 interpolated points, then the step end (up to a stop). */
-        for j in 1..refine {
-            let tref = t + (tnew - t) * (j as f64 / refine as f64);
+        for &fraction in &fractions {
+            let tref = t + (tnew - t) * fraction;
             if stop.is_some_and(|ts| (tref - ts) * tdir > 0.0) {
                 break;
             }

@@ -54,6 +54,16 @@ pub(crate) fn check_samples(
             expected: format!("{} samples (one per time)", t.len()),
         });
     }
+    // One pass without early exit for the common case; the passes below name the fault.
+    let mut ok = true;
+    let mut last = f64::NEG_INFINITY;
+    for (&ti, &yi) in t.iter().zip(y) {
+        ok &= ti.is_finite() & yi.is_finite() & (ti > last);
+        last = ti;
+    }
+    if ok {
+        return Ok(());
+    }
     check_finite(t, "t", context)?;
     check_finite(y, "y", context)?;
     if let Some(i) = t.windows(2).position(|w| w[1] <= w[0]) {

@@ -67,25 +67,28 @@ pub fn report(t: &[f64], y: &[f64]) -> Result<ReportMetrics, AnalysisError> {
 pub(crate) fn peak_period(t: &[f64], y: &[f64]) -> f64 {
     // findpeaks: the first sample of each run of equal values; a peak is a run higher than
     // both neighbouring runs.
-    let (mut a, mut b): (Option<usize>, Option<usize>) = (None, None);
+    // The last two runs' values (`ya` before `yb`) and the time of `yb`'s first sample.
+    let (mut ya, mut yb, mut tb) = (0.0_f64, 0.0_f64, 0.0_f64);
+    let mut runs = 0_usize;
     let mut last_peak: Option<f64> = None;
     let (mut sum, mut count) = (0.0_f64, 0_usize);
-    for (i, &v) in y.iter().enumerate() {
-        if i != 0 && v == y[i - 1] {
+    let mut prev = f64::NAN;
+    for (&ti, &v) in t.iter().zip(y) {
+        // NaN never equals: the first sample starts a run.
+        if v == prev {
             continue;
         }
-        if let (Some(ia), Some(ib)) = (a, b)
-            && y[ib] > y[ia]
-            && y[ib] > v
-        {
+        prev = v;
+        if runs >= 2 && yb > ya && yb > v {
             if let Some(tp) = last_peak {
-                let d = t[ib] - tp;
+                let d = tb - tp;
                 sum = if count == 0 { d } else { sum + d };
                 count += 1;
             }
-            last_peak = Some(t[ib]);
+            last_peak = Some(tb);
         }
-        (a, b) = (b, Some(i));
+        (ya, yb, tb) = (yb, v, ti);
+        runs += 1;
     }
     if count == 0 {
         f64::NAN

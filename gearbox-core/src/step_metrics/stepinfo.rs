@@ -160,30 +160,32 @@ pub(crate) fn stepinfo_checked(
             }
         }
     };
+    // One pass for the extremes: of y, of the error |y − y_final| (from 0) and of the
+    // distance |y − y_init| (its first maximum is the peak), each folded as a separate
+    // pass would fold it.
+    let (mut y_lo, mut y_hi, mut emax) = (f64::INFINITY, f64::NEG_INFINITY, 0.0_f64);
+    let (mut ipk, mut peak) = (0, f64::NEG_INFINITY);
+    for (i, &v) in y.iter().enumerate() {
+        y_lo = y_lo.min(v);
+        y_hi = y_hi.max(v);
+        emax = emax.max((v - y_final).abs());
+        let d = (v - y0).abs();
+        if d > peak {
+            (ipk, peak) = (i, d);
+        }
+    }
     let settling_time = last_exit(st * span.abs());
-    let emax = (0..y.len()).map(err).fold(0.0, f64::max);
     let transient_time = last_exit(st * emax);
-
     // `v ↦ (v − y0)/span` is monotone in floating point too (a subtraction of a constant
     // and a division by one are), so the extremes of the normalised output are the
     // normalised extremes of y, swapped when the step is downward: two divisions, not 2n.
-    let (y_lo, y_hi) = y
-        .iter()
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &v| {
-            (lo.min(v), hi.max(v))
-        });
     let norm = |v: f64| (v - y0) / span;
     let (max_norm, min_norm) = if span > 0.0 {
         (norm(y_hi), norm(y_lo))
     } else {
         (norm(y_lo), norm(y_hi))
     };
-    let (ipk, peak) = y.iter().map(|&v| (v - y0).abs()).enumerate().fold(
-        (0, f64::NEG_INFINITY),
-        |(bi, bv), (i, v)| {
-            if v > bv { (i, v) } else { (bi, bv) }
-        },
-    );
+
     Ok(StepInfo {
         rise_time,
         transient_time,

@@ -296,3 +296,25 @@ fn errors_are_reported_with_context() {
     let r = ode45(&decay(), 0.0, 1.0, Vector1::new(f64::NAN), &opts);
     assert!(matches!(r, Err(SolveError::InvalidInput { .. })));
 }
+
+#[test]
+fn a_reused_solution_gives_exactly_the_fresh_run() {
+    // The buffers of a longer run (Tm = 30, more points than Tm = 2's) and of a shorter one
+    // (Refine 1) are reused: the output is ode45's, point for point, and nothing is left over.
+    let o = Ode45Options::matlab();
+    let fresh = ode45(&tiltrotor(2.0), 0.0, 5.0, Vector3::zeros(), &o).unwrap();
+    let one = Ode45Options {
+        refine: 1,
+        ..o.clone()
+    };
+    for earlier in [
+        ode45(&tiltrotor(30.0), 0.0, 5.0, Vector3::zeros(), &o).unwrap(),
+        ode45(&tiltrotor(2.0), 0.0, 1.0, Vector3::zeros(), &one).unwrap(),
+    ] {
+        let again =
+            ode45_reusing(&tiltrotor(2.0), 0.0, 5.0, Vector3::zeros(), &o, earlier).unwrap();
+        assert_eq!(again.t, fresh.t);
+        assert_eq!(again.x, fresh.x);
+        assert_eq!(again.stats, fresh.stats);
+    }
+}

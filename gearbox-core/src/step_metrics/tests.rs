@@ -5,6 +5,15 @@ use core::f64::consts::PI;
 use super::*;
 use crate::error::AnalysisError;
 
+/// A small LCG's uniform draws in [0, 1): reproducible sequences without a dependency.
+fn uniform(seed: u64) -> impl FnMut() -> f64 {
+    let mut s = seed;
+    move || {
+        s = s.wrapping_mul(6_364_136_223_846_793_005).wrapping_add(1);
+        (s >> 11) as f64 / (1u64 << 53) as f64
+    }
+}
+
 fn ts(n: usize, dt: f64) -> Vec<f64> {
     (0..n).map(|k| k as f64 * dt).collect()
 }
@@ -232,12 +241,7 @@ fn accurate_metrics_monotone_and_errors() {
 /// metrics bit for bit, on sequences with flat runs, plateaus and endpoint maxima.
 #[test]
 fn peak_period_and_checked_stepinfo_equal_the_public_routes() {
-    // A small LCG: reproducible sequences without a dependency.
-    let mut s: u64 = 0x9E37_79B9_7F4A_7C15;
-    let mut next = || {
-        s = s.wrapping_mul(6_364_136_223_846_793_005).wrapping_add(1);
-        (s >> 11) as f64 / (1u64 << 53) as f64
-    };
+    let mut next = uniform(0x9E37_79B9_7F4A_7C15);
     for case in 0..300 {
         let n = 11 + case % 40;
         let t: Vec<f64> = (0..n)
@@ -271,11 +275,7 @@ fn peak_period_and_checked_stepinfo_equal_the_public_routes() {
 fn overshoot_and_undershoot_are_the_extremes_of_the_normalised_output() {
     // By definition, sample by sample: max and min over k of (y_k − y_init)/(y_final −
     // y_init), for upward and downward steps and a nonzero y_init, on irregular sequences.
-    let mut s: u64 = 0x2545_F491_4F6C_DD1D;
-    let mut next = || {
-        s = s.wrapping_mul(6_364_136_223_846_793_005).wrapping_add(1);
-        (s >> 11) as f64 / (1u64 << 53) as f64
-    };
+    let mut next = uniform(0x2545_F491_4F6C_DD1D);
     for case in 0..400 {
         let n = 2 + case % 50;
         let t = ts(n, 0.05);

@@ -36,12 +36,23 @@ pub fn percentile(sorted: &[f64], p: f64) -> f64 {
     if n == 0 {
         return f64::NAN;
     }
-    let h = (n - 1) as f64 * p.clamp(0.0, 1.0);
-    let k = h.floor() as usize;
+    let (h, k) = rank(n, p);
     if k + 1 >= n {
         return sorted[n - 1];
     }
-    sorted[k] + (h - k as f64) * (sorted[k + 1] - sorted[k])
+    between(h, k, sorted[k], sorted[k + 1])
+}
+
+/// The fractional rank `h = (n − 1)p` of the `p`-quantile of `n ≥ 1` values and its
+/// floor `k` (at most `n − 1`).
+fn rank(n: usize, p: f64) -> (f64, usize) {
+    let h = (n - 1) as f64 * p.clamp(0.0, 1.0);
+    (h, (h.floor() as usize).min(n - 1))
+}
+
+/// The interpolation between the order statistics `x₍ₖ₎` and `x₍ₖ₊₁₎` at rank `h`.
+fn between(h: f64, k: usize, xk: f64, next: f64) -> f64 {
+    xk + (h - k as f64) * (next - xk)
 }
 
 impl Summary {
@@ -100,13 +111,11 @@ impl Summary {
 /// [`percentile`] of unsorted finite values (at least one), the two order statistics it
 /// needs found by selection; reorders `v`.
 fn percentile_selected(v: &mut [f64], p: f64) -> f64 {
-    let n = v.len();
-    let h = (n - 1) as f64 * p.clamp(0.0, 1.0);
-    let k = (h.floor() as usize).min(n - 1);
+    let (h, k) = rank(v.len(), p);
     let (_, &mut xk, above) = v.select_nth_unstable_by(k, f64::total_cmp);
     match above.iter().copied().min_by(f64::total_cmp) {
-        Some(next) if k + 1 < n => xk + (h - k as f64) * (next - xk),
-        _ => xk,
+        Some(next) => between(h, k, xk, next),
+        None => xk,
     }
 }
 
@@ -135,14 +144,9 @@ mod tests {
     #[test]
     fn selected_percentiles_are_the_sorted_ones() {
         // Against the definition on the sorted values, with ties and every length up to 60.
-        let mut s: u64 = 0x9E37_79B9_7F4A_7C15;
+        let mut rng = crate::montecarlo::rng::SampleRng::for_sample(7, 0);
         for n in 1..=60 {
-            let v: Vec<f64> = (0..n)
-                .map(|_| {
-                    s = s.wrapping_mul(6_364_136_223_846_793_005).wrapping_add(1);
-                    ((s >> 40) % 17) as f64 - 8.0
-                })
-                .collect();
+            let v: Vec<f64> = (0..n).map(|_| (rng.next_u64() % 17) as f64 - 8.0).collect();
             let mut sorted = v.clone();
             sorted.sort_by(f64::total_cmp);
             let sum = Summary::of(v.iter().copied());

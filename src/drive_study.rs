@@ -538,18 +538,7 @@ pub fn campbell_diagram(p: &Params, cq: f64, s: &Setup) -> Result<Campbell, Driv
                 let x = SVector::from_iterator(t.x.iter().copied());
                 let u = [cq, cq, 1.0, 1.0];
                 let poles = trim_poles(&m, &pr, &t)?;
-                let mut osc: Vec<(f64, f64)> = poles
-                    .iter()
-                    .filter(|z| z.im > 0.0)
-                    .map(|z| (z.im / std::f64::consts::TAU, -z.re / z.norm()))
-                    .collect();
-                osc.sort_by(|a, b| a.0.total_cmp(&b.0));
-                points.push(CampbellPoint {
-                    rpm,
-                    drive: pr.n_ref,
-                    damped_hz: osc.iter().map(|o| o.0).collect(),
-                    zeta: osc.iter().map(|o| o.1).collect(),
-                });
+                points.push(CampbellPoint::from_poles(rpm, pr.n_ref, &poles));
                 if first.is_none() {
                     first = Some(OperatingPoint {
                         rpm,

@@ -70,6 +70,26 @@ pub struct CampbellPoint {
     pub zeta: Vec<f64>,
 }
 
+impl CampbellPoint {
+    /// The point at `rpm`, held by `drive`, from the poles of the linearisation there: one
+    /// mode per pole with `Im p > 0`, `Im p/2π` Hz and `ζ = −Re p/|p|`, by ascending
+    /// frequency.
+    pub fn from_poles(rpm: f64, drive: f64, poles: &[nalgebra::Complex<f64>]) -> Self {
+        let mut osc: Vec<(f64, f64)> = poles
+            .iter()
+            .filter(|z| z.im > 0.0)
+            .map(|z| (z.im / std::f64::consts::TAU, -z.re / z.norm()))
+            .collect();
+        osc.sort_by(|a, b| a.0.total_cmp(&b.0));
+        CampbellPoint {
+            rpm,
+            drive,
+            damped_hz: osc.iter().map(|o| o.0).collect(),
+            zeta: osc.iter().map(|o| o.1).collect(),
+        }
+    }
+}
+
 /// A Campbell diagram.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Campbell {
@@ -128,18 +148,7 @@ pub fn campbell<M: Model<N>, const N: usize>(
                 let (_, a) = derivatives::jacobian_x(model, p, &op.x, &op.u);
                 let a = nalgebra::DMatrix::from_fn(N, N, |i, j| a[(i, j)]);
                 let poles = eigenvalues(&a, "A", CTX)?;
-                let mut osc: Vec<(f64, f64)> = poles
-                    .iter()
-                    .filter(|z| z.im > 0.0)
-                    .map(|z| (z.im / std::f64::consts::TAU, -z.re / z.norm()))
-                    .collect();
-                osc.sort_by(|a, b| a.0.total_cmp(&b.0));
-                points.push(CampbellPoint {
-                    rpm,
-                    drive: op.u[opts.drive],
-                    damped_hz: osc.iter().map(|o| o.0).collect(),
-                    zeta: osc.iter().map(|o| o.1).collect(),
-                });
+                points.push(CampbellPoint::from_poles(rpm, op.u[opts.drive], &poles));
                 if first_op.is_none() {
                     first_op = Some(op);
                 }

@@ -5,13 +5,10 @@ use core::f64::consts::PI;
 use super::*;
 use crate::error::AnalysisError;
 
-/// A small LCG's uniform draws in [0, 1): reproducible sequences without a dependency.
+/// Reproducible uniform draws in [0, 1), from the project's own sample generator.
 fn uniform(seed: u64) -> impl FnMut() -> f64 {
-    let mut s = seed;
-    move || {
-        s = s.wrapping_mul(6_364_136_223_846_793_005).wrapping_add(1);
-        (s >> 11) as f64 / (1u64 << 53) as f64
-    }
+    let mut rng = crate::montecarlo::SampleRng::for_sample(seed, 0);
+    move || rng.unit()
 }
 
 fn ts(n: usize, dt: f64) -> Vec<f64> {

@@ -122,6 +122,25 @@ pub enum AnalysisError {
         context: &'static str,
     },
 
+    /// A mode the operating point cannot be in (a stuck clutch asked to hold more than its
+    /// capacity, a slip against the phase's direction), or a mode request that names no
+    /// element or phase of the model.
+    #[error("mode: {element} {reason}")]
+    Mode {
+        /// The element, as declared (`clutch `clutch``).
+        element: String,
+        /// What is wrong, with the numbers.
+        reason: String,
+    },
+
+    /// An operating point that cannot be found or used (no free rotation to accelerate, a
+    /// time outside the run, Newton's rows that are singular or not finite).
+    #[error("operating point: {reason}")]
+    OperatingPoint {
+        /// What is wrong, with the state names and numbers.
+        reason: String,
+    },
+
     /// The parameter set was rejected by the model's validation.
     #[error(transparent)]
     Param(#[from] ParamError),

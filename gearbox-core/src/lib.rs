@@ -78,6 +78,7 @@ pub mod linear;
 pub mod model;
 pub mod montecarlo;
 pub mod ode;
+pub mod operating_point;
 pub mod parallel;
 pub mod periodic;
 pub mod roots;
@@ -178,13 +179,21 @@ pub use equilibrium::{
 pub use error::AnalysisError;
 pub use hybrid::switching::{describe_mode, natural_mode};
 pub use linalg::eigenvalues::eigenvalues;
+pub use model::stuck_constraints::{ModeStructure, mode_structure, structure_in_mode};
+pub use operating_point::{
+    ModeRequest, OperatingPointKind, OperatingPointOptions, SteadyAcceleration, TimeRun,
+    check_mode_holds, equilibrium_point, mode_map, operating_point as find_operating_point,
+    phase_name, steady_acceleration,
+};
 pub use linear::bode::{Bode, Resonance, auto_grid, bode, log_grid};
 pub use linear::damp::{PoleDamping, damp, dominant, dominant_by_report_method, dominant_pair};
 pub use linear::frequency_response::{FrequencyResponse, dc_gains, pole_grid};
 pub use linear::linearize::{
     StateSpace, default_output, linearize, linearize_at_equilibrium, linearize_outputs,
 };
-pub use linear::linearize_mode::{ModeLinearization, linearize_mode, linearize_mode_outputs};
+pub use linear::linearize_mode::{
+    ModeLinearization, linearize_at_point, linearize_mode, linearize_mode_outputs, modes_at_point,
+};
 pub use linear::modal::{
     DampedMode, ModalAnalysis, Mode, Normalization, damped_modes, undamped_modes,
 };

@@ -7,12 +7,10 @@ use serde_json::json;
 
 use super::bode::TF_MAX_STATES;
 use super::common::{self, ModelArgs};
+use super::point::{self, PointArgs, RunArgs};
 use super::{CliError, print_json};
 use gearbox::Catalog;
-use gearbox::{
-    EquilibriumOptions, Model, Normalization, TransferFunction, VariantVisitor, damp, dc_gains,
-    dominant, equilibrium, linearize_outputs, undamped_modes,
-};
+use gearbox::{Model, Normalization, TransferFunction, VariantVisitor, damp, dc_gains, dominant};
 
 /// Models of more states than this get a summary as text (`--all` prints everything).
 const SUMMARY_ABOVE_STATES: usize = 12;
@@ -43,6 +41,10 @@ pub struct Args {
     /// states.
     #[arg(long)]
     pub tf: bool,
+    #[command(flatten)]
+    pub point: PointArgs,
+    #[command(flatten)]
+    pub run: RunArgs,
     /// Machine-readable output.
     #[arg(long)]
     pub json: bool,
@@ -61,7 +63,6 @@ impl VariantVisitor for Visit<'_> {
     fn visit<M: Model<N>, const N: usize>(self, m: M) -> Self::Output {
         let a = self.0;
         let params = common::params::<M, N>(&a.model)?;
-        let u = common::operating_point::<M, N>(&a.model, a.at, "--at")?;
         let mut outs = common::outputs::<M, N>(&m, &a.output)?;
         let shown = outs.len();
         if a.output.is_empty() {
@@ -74,26 +75,13 @@ impl VariantVisitor for Visit<'_> {
         let failed = |e: gearbox::AnalysisError| {
             CliError::Failed(format!("{} / {}: {e}", M::TRAIN, M::VARIANT))
         };
-        // A model with switching elements is linearised in the mode its equilibrium is
-        // consistent in, on that mode's own states (a stuck clutch joins two speeds).
-        let (eq, ss, mode, kept) = if M::SWITCHES.is_empty() {
-            let eq =
-                equilibrium(&m, &params, &u, &EquilibriumOptions::default()).map_err(failed)?;
-            let ss = linearize_outputs(&m, &params, &eq.x, &u, &names).map_err(failed)?;
-            (eq, ss, None, (0..N).collect::<Vec<usize>>())
-        } else {
-            let (eq, mode) =
-                gearbox::consistent_equilibrium(&m, &params, &u, &EquilibriumOptions::default())
-                    .map_err(failed)?;
-            let lin = gearbox::linearize_mode_outputs(&m, &params, &eq.x, &u, &names, &mode)
-                .map_err(failed)?;
-            (
-                eq,
-                lin.ss,
-                Some(gearbox::describe_mode::<M, N>(&mode)),
-                lin.states,
-            )
-        };
+        // The operating point and its mode; a model with switching elements is linearised
+        // on the mode's own states (a stuck clutch joins two speeds).
+        let op = point::find::<M, N>(&m, &a.model, &a.point, Some(&a.run), a.at, "--at")?;
+        let lin = gearbox::linearize_at_point(&m, &params, &op, &names).map_err(failed)?;
+        let (ss, kept) = (lin.ss, lin.states);
+        let mode = (!M::SWITCHES.is_empty()).then(|| gearbox::describe_mode::<M, N>(&op.mode));
+        let u = op.u.clone();
         let kept_names: Vec<&str> = kept.iter().map(|&i| M::STATES[i]).collect();
         let n = ss.n_states();
         // The primary channel (first input → first output) as a transfer function, where
@@ -130,14 +118,15 @@ impl VariantVisitor for Visit<'_> {
         let poles = damp(&pole_list);
         let dom = dominant(&pole_list);
         let p = gearbox::ParamSet::values(&params);
-        let modal = undamped_modes(&m.structure(&p), Normalization::MaxAbs).ok();
+        let modal = gearbox::modes_at_point(&m, &p, &op, Normalization::MaxAbs).ok();
         let pj = |d: &gearbox::PoleDamping| json!({"re": d.pole.re, "im": d.pole.im, "wn": d.wn, "zeta": d.zeta});
         if a.json {
             return print_json(&json!({
                 "model": M::TRAIN, "variant": M::VARIANT, "output": M::OUTPUTS[out], "outputs": names,
                 "inputs": M::INPUTS, "state_names": M::STATES.as_slice(),
-                "mode": mode, "linear_states": kept_names,
-                "equilibrium": {"x": eq.x.as_slice(), "u": u, "iterations": eq.iterations, "residual": eq.residual},
+                "mode": point::mode_json::<M, N>(&op.mode), "mode_text": mode, "linear_states": kept_names,
+                "operating_point": point::point_json::<M, N>(&op),
+                "equilibrium": {"x": op.x.as_slice(), "u": u, "iterations": op.iterations, "residual": op.residual},
                 "a": rows(&ss.a), "b": rows(&ss.b), "c": rows(&ss.c), "d": rows(&ss.d),
                 "tf": tf.as_ref().ok().map(|tf| json!({"num": tf.num().coeffs(), "den": tf.den().coeffs()})),
                 "tf_error": tf.as_ref().err(),
@@ -154,17 +143,10 @@ impl VariantVisitor for Visit<'_> {
             }));
         }
         outln!(
-            "{} / {}: linearised at {} ({} iterations, residual {:.1e})",
+            "{} / {}: linearised at {}",
             M::TRAIN,
             M::VARIANT,
-            M::INPUTS
-                .iter()
-                .zip(&u)
-                .map(|(n, v)| format!("{n} = {v}"))
-                .collect::<Vec<_>>()
-                .join(", "),
-            eq.iterations,
-            eq.residual
+            point::point_text::<M, N>(&op)
         );
         if let Some(md) = &mode {
             outln!("  mode: {md}; linear states: {}", kept_names.join(", "));
@@ -177,8 +159,8 @@ impl VariantVisitor for Visit<'_> {
                 ss.n_outputs()
             );
         } else {
-            outln!("  equilibrium:");
-            for (n, v) in M::STATES.iter().zip(eq.x.iter()) {
+            outln!("  operating point:");
+            for (n, v) in M::STATES.iter().zip(op.x.iter()) {
                 outln!("    {n:<24} {v:.6e}");
             }
             outln!("  A =");

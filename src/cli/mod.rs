@@ -56,6 +56,7 @@ mod linearize;
 mod models;
 mod montecarlo;
 mod periodic;
+mod point;
 mod report;
 mod sensitivity;
 mod set;

@@ -5,7 +5,7 @@ use super::{Equilibrium, EquilibriumOptions, newton};
 use crate::error::AnalysisError;
 use crate::hybrid::complementarity::{ModeOptions, decide};
 use crate::hybrid::switching::natural_mode;
-use crate::linear::linearize_mode::stuck_rows;
+use crate::model::stuck_constraints::stuck_rows;
 use crate::model::derivatives::jacobian_x_in;
 use crate::model::params::ParamSet;
 use crate::model::{Model, SwitchMode};

@@ -8,6 +8,8 @@
 //! * [`eigenvalues`]: eigenvalues of a real matrix (balancing, then the real Schur form),
 //!   behind poles, zeros and polynomial roots;
 //! * [`sparsity`]: sparsity patterns in compressed rows (a model's state Jacobian);
+//! * [`constraint_elimination`]: the parametrisation `x = Q z` of linear constraints
+//!   `G x = 0` (a mode's stuck elements);
 //! * [`colouring`]: the column colouring that computes a sparse Jacobian in few passes;
 //! * [`cuthill_mckee`]: the reverse Cuthill–McKee ordering, which narrows a sparse matrix's
 //!   band;
@@ -16,6 +18,7 @@
 
 pub mod banded_lu;
 pub mod colouring;
+pub mod constraint_elimination;
 pub mod cuthill_mckee;
 pub mod eigenvalues;
 pub mod elimination;

@@ -16,7 +16,8 @@ use crate::error::AnalysisError;
 use crate::linear::linearize::StateSpace;
 use crate::model::derivatives::{jacobian_u_in, jacobian_x_in};
 use crate::model::params::ParamSet;
-use crate::model::{Model, Phase, SwitchMode, SwitchValues};
+use crate::model::stuck_constraints::mode_elimination;
+use crate::model::{Model, SwitchMode};
 
 /// A linearisation in a mode: the reduced state space and the states it keeps.
 #[derive(Clone, Debug)]
@@ -27,33 +28,6 @@ pub struct ModeLinearization {
     pub states: Vec<usize>,
     /// The mode.
     pub mode: SwitchMode,
-}
-
-/// The slip rows of the stuck elements of `mode` over the states (slips are linear).
-pub(crate) fn stuck_rows<M: Model<N>, const N: usize>(
-    model: &M,
-    p: &[f64],
-    u: &[f64],
-    mode: &SwitchMode,
-) -> Vec<Vec<f64>> {
-    let n = M::SWITCHES.len();
-    let slip = |x: &[f64; N]| {
-        let mut v = vec![SwitchValues::default(); n];
-        model.switch_values(p, x, u, mode, &mut v);
-        v.into_iter().map(|s| s.slip).collect::<Vec<f64>>()
-    };
-    let s0 = slip(&[0.0; N]);
-    let cols: Vec<Vec<f64>> = (0..N)
-        .map(|j| {
-            let mut e = [0.0; N];
-            e[j] = 1.0;
-            slip(&e).iter().zip(&s0).map(|(a, b)| a - b).collect()
-        })
-        .collect();
-    (0..n)
-        .filter(|&i| mode.phase(i) == Phase::Stuck)
-        .map(|i| (0..N).map(|j| cols[j][i]).collect())
-        .collect()
 }
 
 /// Linearise `model` in `mode` at `(x, u)` with the named output, reduced to the mode's
@@ -126,51 +100,10 @@ pub fn linearize_mode_outputs<M: Model<N>, const N: usize>(
             .collect();
         model.output_in(index, &pd, &xd, &ud, mode).eps
     });
-    // Reduced row echelon form of the stuck rows; each independent row eliminates its pivot.
-    let mut rows = stuck_rows(model, &p, u, mode);
-    let mut pivots: Vec<usize> = Vec::new();
-    let mut kept_rows: Vec<Vec<f64>> = Vec::new();
-    for r in rows.iter_mut() {
-        for (k, &pv) in pivots.iter().enumerate() {
-            let f = r[pv] / kept_rows[k][pv];
-            if f != 0.0 {
-                for j in 0..N {
-                    r[j] -= f * kept_rows[k][j];
-                }
-            }
-        }
-        let scale = r.iter().fold(0.0f64, |m, v| m.max(v.abs()));
-        if scale <= 1e-12 {
-            continue;
-        }
-        let pv = (0..N)
-            .filter(|j| !pivots.contains(j))
-            .max_by(|&i, &j| r[i].abs().total_cmp(&r[j].abs()))
-            .unwrap_or(0);
-        // Eliminate the new pivot from the earlier rows.
-        for row in kept_rows.iter_mut() {
-            let f = row[pv] / r[pv];
-            if f != 0.0 {
-                for j in 0..N {
-                    row[j] -= f * r[j];
-                }
-            }
-        }
-        pivots.push(pv);
-        kept_rows.push(r.clone());
-    }
-    let states: Vec<usize> = (0..N).filter(|j| !pivots.contains(j)).collect();
+    // The mode's constraint manifold: each independent stuck row eliminates one state.
+    let e = mode_elimination(model, &p, u, mode);
+    let (states, q) = (e.kept, e.q);
     let nk = states.len();
-    // x = Q z: a kept state is itself; a pivot state is −Σ (row_j/row_pv) x_j over kept j.
-    let mut q = DMatrix::<f64>::zeros(N, nk);
-    for (col, &s) in states.iter().enumerate() {
-        q[(s, col)] = 1.0;
-    }
-    for (k, &pv) in pivots.iter().enumerate() {
-        for (col, &s) in states.iter().enumerate() {
-            q[(pv, col)] = -kept_rows[k][s] / kept_rows[k][pv];
-        }
-    }
     let pick = DMatrix::from_fn(nk, N, |i, j| if states[i] == j { 1.0 } else { 0.0 });
     let ss = StateSpace::new(&pick * &a * &q, &pick * &b, &c * &q, d)?;
     Ok(ModeLinearization {
@@ -178,4 +111,44 @@ pub fn linearize_mode_outputs<M: Model<N>, const N: usize>(
         states,
         mode: *mode,
     })
+}
+
+/// Linearise `model` at an operating point, in its mode, with the named outputs: on the
+/// mode's own states where elements are stuck, on every state for a smooth model (the same
+/// as [`linearize_outputs`](crate::linear::linearize::linearize_outputs)).
+///
+/// Errors: as [`crate::linearize()`].
+pub fn linearize_at_point<M: Model<N>, const N: usize>(
+    model: &M,
+    params: &M::Params,
+    point: &crate::operating_point::OperatingPoint<N>,
+    outputs: &[&str],
+) -> Result<ModeLinearization, AnalysisError> {
+    if M::SWITCHES.is_empty() {
+        let ss = crate::linear::linearize::linearize_outputs(
+            model, params, &point.x, &point.u, outputs,
+        )?;
+        return Ok(ModeLinearization {
+            ss,
+            states: (0..N).collect(),
+            mode: point.mode,
+        });
+    }
+    linearize_mode_outputs(model, params, &point.x, &point.u, outputs, &point.mode)
+}
+
+/// The undamped modes of `model` at an operating point: of the structure of its mode (a
+/// stuck element's bodies turn together).
+///
+/// Errors: as [`undamped_modes`](crate::linear::modal::undamped_modes).
+pub fn modes_at_point<M: Model<N>, const N: usize>(
+    model: &M,
+    p: &[f64],
+    point: &crate::operating_point::OperatingPoint<N>,
+    norm: crate::linear::modal::Normalization,
+) -> Result<crate::linear::modal::ModalAnalysis, AnalysisError> {
+    crate::linear::modal::undamped_modes(
+        &crate::model::stuck_constraints::structure_in_mode(model, p, &point.u, &point.mode),
+        norm,
+    )
 }

@@ -65,38 +65,7 @@ pub fn initial_state_from<M: Model<N>, const N: usize>(
     base: &SVector<f64, N>,
     values: &[(String, f64)],
 ) -> Result<SVector<f64, N>, InitialError> {
-    let quantities = model.quantities(p);
-    let mut rows: Vec<(Vec<(usize, f64)>, f64)> = Vec::new();
-    for (name, value) in values {
-        if !value.is_finite() {
-            return Err(InitialError::NotFinite {
-                name: name.clone(),
-                value: *value,
-            });
-        }
-        let row = match M::STATES.iter().position(|s| s == name) {
-            Some(i) => vec![(i, 1.0)],
-            None => match quantities.iter().find(|(q, _)| q == name) {
-                Some((_, r)) => r.clone(),
-                None => {
-                    let mut known: Vec<&str> = M::STATES.to_vec();
-                    known.extend(
-                        quantities
-                            .iter()
-                            .map(|(q, _)| *q)
-                            .filter(|q| !M::STATES.contains(q)),
-                    );
-                    return Err(InitialError::Unknown {
-                        name: name.clone(),
-                        hint: crate::model::catalog::hint(name, &known),
-                        model: format!("{} / {}", M::TRAIN, M::VARIANT),
-                        known: known.join(", "),
-                    });
-                }
-            },
-        };
-        rows.push((row, *value));
-    }
+    let rows = named_rows(model, p, values)?;
     let mut x = *base;
     if rows.is_empty() {
         return Ok(x);
@@ -142,4 +111,47 @@ pub fn initial_state_from<M: Model<N>, const N: usize>(
         x[c] += sol[j];
     }
     Ok(x)
+}
+
+/// The rows over the states of named values (`speed(BODY)`, `deflection(ELEMENT)` or a
+/// state's name), each with its value: what [`initial_state_from`] imposes, and the speeds an
+/// operating point pins.
+pub fn named_rows<M: Model<N>, const N: usize>(
+    model: &M,
+    p: &[f64],
+    values: &[(String, f64)],
+) -> Result<Vec<(Vec<(usize, f64)>, f64)>, InitialError> {
+    let quantities = model.quantities(p);
+    let mut rows: Vec<(Vec<(usize, f64)>, f64)> = Vec::new();
+    for (name, value) in values {
+        if !value.is_finite() {
+            return Err(InitialError::NotFinite {
+                name: name.clone(),
+                value: *value,
+            });
+        }
+        let row = match M::STATES.iter().position(|s| s == name) {
+            Some(i) => vec![(i, 1.0)],
+            None => match quantities.iter().find(|(q, _)| q == name) {
+                Some((_, r)) => r.clone(),
+                None => {
+                    let mut known: Vec<&str> = M::STATES.to_vec();
+                    known.extend(
+                        quantities
+                            .iter()
+                            .map(|(q, _)| *q)
+                            .filter(|q| !M::STATES.contains(q)),
+                    );
+                    return Err(InitialError::Unknown {
+                        name: name.clone(),
+                        hint: crate::model::catalog::hint(name, &known),
+                        model: format!("{} / {}", M::TRAIN, M::VARIANT),
+                        known: known.join(", "),
+                    });
+                }
+            },
+        };
+        rows.push((row, *value));
+    }
+    Ok(rows)
 }

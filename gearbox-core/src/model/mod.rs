@@ -4,6 +4,8 @@
 //!   [`Power`] balance;
 //! * [`switches`]: switching elements, their [`Phase`]s and the [`SwitchMode`] of a variant;
 //! * [`structure`]: the mass matrix and linear springs for modal analysis;
+//! * [`stuck_constraints`]: the constraints of a mode's stuck elements and the structure of
+//!   the mode;
 //! * [`info`]: readable equations and the listings of trains and variants;
 //! * [`params`]: the generated parameter sets ([`ParamSet`](params::ParamSet)) and their
 //!   validation;
@@ -20,6 +22,7 @@ pub mod initial;
 pub mod params;
 pub mod sparse_jacobian;
 pub mod structure;
+pub mod stuck_constraints;
 pub mod switches;
 pub mod toothed;
 pub mod variant;

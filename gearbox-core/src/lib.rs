@@ -17,6 +17,7 @@
 //! | [`signal`](mod@signal) | input signals `u(t)` |
 //! | [`hybrid`](mod@hybrid) | simulation with switching elements: modes, constraint torques, events |
 //! | [`equilibrium`](mod@equilibrium) | equilibria by damped Newton, also in a mode |
+//! | [`law_math`](mod@law_math) | the functions a law calls (`tanh`, `powf`, `min`, …), finite with exact derivatives on f64 and every dual number |
 //! | [`campbell`](mod@campbell) | shaft and mesh orders, operating points at a speed, Campbell diagrams and critical speeds |
 //! | [`linear`](mod@linear) | linearisation, transfer functions, polynomials, Bode, damping, modes, linear step responses |
 //! | [`periodic`](mod@periodic) | periodic steady states by shooting, Floquet multipliers and stability, harmonics, continuation |
@@ -73,6 +74,7 @@ pub mod equilibrium;
 pub mod error;
 pub mod fit;
 pub mod hybrid;
+pub mod law_math;
 pub mod linalg;
 pub mod linear;
 pub mod model;
@@ -260,6 +262,7 @@ pub mod __private {
     pub use crate::hybrid::switching::{
         backlash_branch, natural_mode, natural_phase, switch_values_of,
     };
+    pub use crate::law_math as law;
     pub use crate::linalg::elimination::solve_spd;
     pub use crate::linalg::sparsity::Sparsity;
     pub use crate::model::params::{

@@ -317,6 +317,7 @@ pub fn montecarlo_tiltrotor(samples: usize, threads: usize) -> f64 {
         t_end: study::T_END,
         output: Rigid.output_index("twist").unwrap_or(0),
         method: gearbox_core::Method::Ode45(Ode45Options::matlab()),
+        mode: Default::default(),
     };
     let vary = gearbox_core::montecarlo::vary_all(&base, 0.05);
     let opts = gearbox_core::MonteCarloOptions::new(samples, 1, threads);

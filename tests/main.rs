@@ -18,6 +18,7 @@ mod figures;
 mod governor;
 mod jacobians;
 mod mesh_excitation;
+mod modes;
 mod montecarlo;
 mod nonlinear_springs;
 mod planetary;

@@ -199,8 +199,10 @@ pub use linear::linearize_mode::{
 pub use linear::modal::{
     DampedMode, ModalAnalysis, Mode, Normalization, damped_modes, undamped_modes,
 };
-pub use linear::parameter_sweep::{SweepError, SweepPoint, parameter_sweep, sweep_values};
-pub use linear::parameter_sweep_parallel::parameter_sweep_parallel;
+pub use linear::parameter_sweep::{
+    SweepError, SweepPoint, parameter_sweep, parameter_sweep_in, sweep_values,
+};
+pub use linear::parameter_sweep_parallel::{parameter_sweep_parallel, parameter_sweep_parallel_in};
 pub use linear::polynomial::Polynomial;
 pub use linear::sensitivity::{
     ModalSensitivity, ModeSensitivity, SensitivityOptions, modal_sensitivity,

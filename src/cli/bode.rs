@@ -41,12 +41,13 @@ use std::path::PathBuf;
 use serde_json::json;
 
 use super::common::{self, ModelArgs, check_writable, write_file};
+use super::point::{self, PointArgs, RunArgs};
 use super::{CliError, print_json};
 use gearbox::Catalog;
 use gearbox::plot::{BODE_CHART_SIZE, bode_chart};
 use gearbox::{
-    Bode, EquilibriumOptions, FrequencyResponse, Model, TransferFunction, VariantVisitor,
-    auto_grid, dc_gains, equilibrium, linearize_outputs, log_grid, pole_grid,
+    Bode, FrequencyResponse, Model, TransferFunction, VariantVisitor, auto_grid, dc_gains,
+    log_grid, pole_grid,
 };
 
 /// Default number of grid frequencies.
@@ -67,9 +68,14 @@ Exit codes: 2 for a usage error (unknown name, bad value or range, --points < 2)
 pub struct Args {
     #[command(flatten)]
     pub model: ModelArgs,
-    /// Operating torque on the first input (N·m).
+    /// Operating torque on the first input (N·m); or give it, as every other input, with
+    /// `--input NAME=VALUE`.
     #[arg(long, allow_hyphen_values = true)]
-    pub at: f64,
+    pub at: Option<f64>,
+    #[command(flatten)]
+    pub point: PointArgs,
+    #[command(flatten)]
+    pub run: RunArgs,
     /// Outputs, `a,b` or repeated (default `twist` where declared, else the model's first);
     /// the first is the primary channel's.
     #[arg(long, value_name = "NAME[,NAME…]")]
@@ -136,11 +142,10 @@ fn check_args(a: &Args) -> Result<usize, CliError> {
             "--points {n}: needs 2 to {MAX_POINTS} frequencies"
         )));
     }
-    if !a.at.is_finite() {
-        return Err(CliError::Usage(format!(
-            "--at {} is not a finite number",
-            a.at
-        )));
+    if let Some(at) = a.at
+        && !at.is_finite()
+    {
+        return Err(CliError::Usage(format!("--at {at} is not a finite number")));
     }
     Ok(n)
 }
@@ -172,7 +177,6 @@ impl VariantVisitor for Visit<'_> {
         let a = self.0;
         let n = check_args(a)?;
         let params = common::params::<M, N>(&a.model)?;
-        let u = common::inputs::<M, N>(&a.model, a.at, "--at")?;
         let outs = if a.all_channels && a.output.is_empty() {
             (0..M::OUTPUTS.len()).collect()
         } else {
@@ -186,9 +190,12 @@ impl VariantVisitor for Visit<'_> {
         let failed = |e: gearbox::AnalysisError| {
             CliError::Failed(format!("{} / {}: {e}", M::TRAIN, M::VARIANT))
         };
-        let eq = equilibrium(&m, &params, &u, &EquilibriumOptions::default()).map_err(failed)?;
+        let op = point::find::<M, N>(&m, &a.model, &a.point, Some(&a.run), a.at, "--at")?;
+        let u = op.u.clone();
         let names: Vec<&str> = outs.iter().map(|&i| M::OUTPUTS[i]).collect();
-        let ss = linearize_outputs(&m, &params, &eq.x, &u, &names).map_err(failed)?;
+        let ss = gearbox::linearize_at_point(&m, &params, &op, &names)
+            .map_err(failed)?
+            .ss;
         let poles = ss.poles().map_err(failed)?;
         let fr = FrequencyResponse::new(&ss)
             .map_err(failed)?
@@ -259,7 +266,7 @@ impl VariantVisitor for Visit<'_> {
                 "{} ({}): {output} / {input} at {input} = {}",
                 M::TRAIN,
                 M::VARIANT,
-                a.at
+                u[inp]
             );
             let peaks: Vec<(f64, f64)> = b.peaks.iter().map(|p| (p.w, p.mag_db)).collect();
             let (wd, ht) = BODE_CHART_SIZE;
@@ -272,9 +279,11 @@ impl VariantVisitor for Visit<'_> {
             return print_json(&json!({
                 "model": M::TRAIN, "variant": M::VARIANT, "input": input, "output": output,
                 "output_unit": M::OUTPUT_UNITS.get(out).copied().unwrap_or(""),
-                "at": a.at, "u": u,
+                "at": u.first(), "u": u,
                 "state_names": M::STATES.as_slice(),
-                "equilibrium": {"x": eq.x.as_slice(), "iterations": eq.iterations, "residual": eq.residual},
+                "mode": point::mode_json::<M, N>(&op.mode),
+                "operating_point": point::point_json::<M, N>(&op),
+                "equilibrium": {"x": op.x.as_slice(), "iterations": op.iterations, "residual": op.residual},
                 "tf": tf.as_ref().map(|tf| json!({"num": tf.num().coeffs(), "den": tf.den().coeffs()})),
                 "tf_error": tf_error,
                 "dc_gain": num(gains[(0, inp)]),
@@ -295,11 +304,10 @@ impl VariantVisitor for Visit<'_> {
         }
 
         outln!(
-            "{} / {}: {output} / {input}, linearised at {input} = {} ({} iterations)",
+            "{} / {}: {output} / {input}, linearised at {}",
             M::TRAIN,
             M::VARIANT,
-            a.at,
-            eq.iterations
+            point::point_text::<M, N>(&op)
         );
         outln!(
             "  grid: {n} frequencies, {} .. {} rad/s (logarithmic{})",

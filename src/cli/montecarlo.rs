@@ -127,6 +127,10 @@ pub struct Args {
     /// End of the step run (s).
     #[arg(long, default_value_t = 5.0, allow_hyphen_values = true)]
     pub t_end: f64,
+    /// A switching element's phase at the equilibria, `ELEMENT=PHASE` (repeatable; the
+    /// others in the phase each equilibrium is in).
+    #[arg(long = "mode", value_name = "ELEMENT=PHASE")]
+    pub mode: Vec<String>,
     /// The output whose step metrics are computed (default `twist` where declared, else the
     /// first).
     #[arg(long)]
@@ -378,6 +382,8 @@ impl VariantVisitor for Visit<'_> {
             t_end: a.t_end,
             output,
             method,
+            mode: gearbox::ModeRequest::parse::<M, N>(&a.mode)
+                .map_err(|e| CliError::Usage(e.to_string()))?,
         };
         let opts = MonteCarloOptions::new(samples, a.seed, threads);
         let mc = monte_carlo(&m, &base, &vary, &spec, &opts).map_err(|e| match e {

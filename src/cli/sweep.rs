@@ -96,6 +96,10 @@ pub struct Args {
     /// Operating value of the first input (N·m for a torque; the report's Tm_eq = 1).
     #[arg(long, allow_hyphen_values = true, default_value_t = 1.0)]
     pub at: f64,
+    /// A switching element's phase at every point, `ELEMENT=PHASE` (repeatable; the others
+    /// in the phase each equilibrium is in).
+    #[arg(long = "mode", value_name = "ELEMENT=PHASE")]
+    pub mode: Vec<String>,
     /// Write the table to this CSV file.
     #[arg(long, value_name = "FILE")]
     pub csv: Option<PathBuf>,
@@ -409,12 +413,22 @@ impl VariantVisitor for Visit<'_> {
         };
         let n = values.len();
         let progress = Mutex::new(Progress::new(n, !a.json && std::io::stderr().is_terminal()));
-        let result =
-            gearbox::parameter_sweep_parallel(&m, &base, &a.param, &values, &u, threads, |i| {
+        let mode = gearbox::ModeRequest::parse::<M, N>(&a.mode)
+            .map_err(|e| CliError::Usage(e.to_string()))?;
+        let result = gearbox::parameter_sweep_parallel_in(
+            &m,
+            &base,
+            &a.param,
+            &values,
+            &u,
+            &mode,
+            threads,
+            |i| {
                 if let Ok(mut p) = progress.lock() {
                     p.tick(i);
                 }
-            });
+            },
+        );
         if let Ok(mut p) = progress.lock() {
             p.finish();
         }
@@ -456,6 +470,7 @@ impl VariantVisitor for Visit<'_> {
                 "from": a.from, "to": a.to,
                 "state_names": M::STATES.as_slice(), "state_units": M::STATE_UNITS.as_slice(),
                 "points": pts,
+                "mode": pts.first().map(|p| &p.mode),
                 "csv": a.csv.as_ref().map(|p| p.display().to_string()),
                 "svg": a.svg.as_ref().map(|p| p.display().to_string()),
             }));

@@ -9,9 +9,11 @@
 
 use nalgebra::SVector;
 
-use crate::equilibrium::{EquilibriumOptions, equilibrium};
 use crate::error::AnalysisError;
 use crate::linear::linearize::{default_output, linearize};
+use crate::linear::linearize_mode::linearize_mode;
+use crate::model::stuck_constraints::structure_in_mode;
+use crate::operating_point::{ModeRequest, equilibrium_point, mode_map};
 use crate::linear::modal::{DampedMode, Normalization, damped_modes, undamped_modes};
 use crate::model::Model;
 use crate::model::params::{ParamError, ParamSet};
@@ -35,6 +37,9 @@ pub struct SweepPoint<const N: usize> {
     pub modes: Vec<DampedMode>,
     /// The non-rigid undamped natural frequencies (rad/s), increasing.
     pub undamped: Vec<f64>,
+    /// The mode of the switching elements at the equilibrium, `{ELEMENT: PHASE}` (empty
+    /// for a smooth model).
+    pub mode: std::collections::BTreeMap<String, String>,
 }
 
 /// Why a sweep stopped.
@@ -95,6 +100,23 @@ pub fn parameter_sweep<M: Model<N>, const N: usize>(
     param: &str,
     values: &[f64],
     u: &[f64],
+    on_point: impl FnMut(usize),
+) -> Result<Vec<SweepPoint<N>>, SweepError> {
+    parameter_sweep_in(model, base, param, values, u, &ModeRequest::none(), on_point)
+}
+
+/// [`parameter_sweep`] in the mode `mode` fixes: at each point the equilibrium is the one
+/// whose mode the mode logic decides (the requested phases fixed), and its poles and
+/// undamped modes are those of that mode (a stuck clutch's bodies turn together).
+///
+/// Errors: as [`parameter_sweep`]; a requested phase that cannot hold at a point fails it.
+pub fn parameter_sweep_in<M: Model<N>, const N: usize>(
+    model: &M,
+    base: &M::Params,
+    param: &str,
+    values: &[f64],
+    u: &[f64],
+    mode: &ModeRequest,
     mut on_point: impl FnMut(usize),
 ) -> Result<Vec<SweepPoint<N>>, SweepError> {
     let params: Vec<M::Params> = values
@@ -118,26 +140,29 @@ pub fn parameter_sweep<M: Model<N>, const N: usize>(
             value,
             source: Box::new(source),
         };
-        let rest = EquilibriumOptions::default();
-        let eq = match guess {
-            Some(x0) => equilibrium(model, p, u, &EquilibriumOptions::from_guess(x0))
-                .or_else(|_| equilibrium(model, p, u, &rest)),
-            None => equilibrium(model, p, u, &rest),
+        let (eq, sw) = match guess {
+            Some(x0) => equilibrium_point(model, p, u, mode, &x0)
+                .or_else(|_| equilibrium_point(model, p, u, mode, &SVector::zeros())),
+            None => equilibrium_point(model, p, u, mode, &SVector::zeros()),
         }
         .map_err(failed)?;
+        let pv = p.values();
         let poles = match output {
-            Some(name) => linearize(model, p, &eq.x, u, name)
+            Some(name) if M::SWITCHES.is_empty() => linearize(model, p, &eq.x, u, name)
                 .and_then(|ss| ss.poles())
                 .map_err(failed)?,
+            Some(name) => linearize_mode(model, p, &eq.x, u, name, &sw)
+                .and_then(|lin| lin.ss.poles())
+                .map_err(failed)?,
             None => {
-                let (_, a) = crate::model::derivatives::jacobian_x(model, &p.values(), &eq.x, u);
+                let (_, a) = crate::model::derivatives::jacobian_x(model, &pv, &eq.x, u);
                 let a = nalgebra::DMatrix::from_iterator(N, N, a.iter().copied());
                 crate::linalg::eigenvalues::eigenvalues(&a, "A", "parameter sweep")
                     .map_err(failed)?
             }
         };
-        let modal =
-            undamped_modes(&model.structure(&p.values()), Normalization::MaxAbs).map_err(failed)?;
+        let modal = undamped_modes(&structure_in_mode(model, &pv, u, &sw), Normalization::MaxAbs)
+            .map_err(failed)?;
         guess = Some(eq.x);
         points.push(SweepPoint {
             value,
@@ -150,6 +175,7 @@ pub fn parameter_sweep<M: Model<N>, const N: usize>(
                 .filter(|md| !md.rigid)
                 .map(|md| md.omega)
                 .collect(),
+            mode: mode_map::<M, N>(&sw),
         });
         on_point(index + 1);
     }

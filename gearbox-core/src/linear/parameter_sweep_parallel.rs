@@ -15,7 +15,8 @@
 
 use std::sync::atomic::{AtomicUsize, Ordering};
 
-use super::parameter_sweep::{SweepError, SweepPoint, parameter_sweep};
+use super::parameter_sweep::{SweepError, SweepPoint, parameter_sweep_in};
+use crate::operating_point::ModeRequest;
 use crate::model::Model;
 use crate::model::params::{ParamError, ParamSet};
 use crate::parallel::map_chunks;
@@ -36,6 +37,33 @@ pub fn parameter_sweep_parallel<M: Model<N>, const N: usize>(
     threads: usize,
     on_point: impl Fn(usize) + Sync,
 ) -> Result<Vec<SweepPoint<N>>, SweepError> {
+    parameter_sweep_parallel_in(
+        model,
+        base,
+        param,
+        values,
+        u,
+        &ModeRequest::none(),
+        threads,
+        on_point,
+    )
+}
+
+/// [`parameter_sweep_parallel`] in the mode `mode` fixes (see
+/// [`parameter_sweep_in`](super::parameter_sweep::parameter_sweep_in)).
+///
+/// Errors: as [`parameter_sweep_parallel`].
+#[allow(clippy::too_many_arguments)]
+pub fn parameter_sweep_parallel_in<M: Model<N>, const N: usize>(
+    model: &M,
+    base: &M::Params,
+    param: &str,
+    values: &[f64],
+    u: &[f64],
+    mode: &ModeRequest,
+    threads: usize,
+    on_point: impl Fn(usize) + Sync,
+) -> Result<Vec<SweepPoint<N>>, SweepError> {
     for &v in values {
         let mut p = base.clone();
         p.set(param, v)?;
@@ -45,7 +73,7 @@ pub fn parameter_sweep_parallel<M: Model<N>, const N: usize>(
     let total = values.len();
     let chunks = map_chunks(total, threads, |range| {
         let start = range.start;
-        parameter_sweep(model, base, param, &values[range], u, |_| {
+        parameter_sweep_in(model, base, param, &values[range], u, mode, |_| {
             on_point(done.fetch_add(1, Ordering::Relaxed) + 1);
         })
         .map_err(|e| match e {

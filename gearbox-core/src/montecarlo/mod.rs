@@ -37,6 +37,7 @@
 //! let spec = StepSpec {
 //!     step: vec![1.0], at: vec![1.0], t_end: 2.0, output: 0,
 //!     method: Method::Ode45(Ode45Options::matlab()),
+//!     mode: Default::default(),
 //! };
 //! let opts = MonteCarloOptions::new(2000, 7, 2);
 //! let mc = monte_carlo(&rotor::Default, &rotor::Params::default(), &vary, &spec, &opts).unwrap();

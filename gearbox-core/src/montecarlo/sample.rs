@@ -20,8 +20,9 @@
 //! as `gearbox linearize`; the step's equilibrium when the inputs are the same), one value per
 //! state, and the damped modes from the eigenvalues of `A = ∂f/∂x` there, one per real pole
 //! and per conjugate pair, by increasing `ωn` (`wn = |p|`, `zeta = −Re p/|p|`, as `gearbox
-//! sweep`). A model with switching elements has no modes here (NaN): its linearisation is per
-//! mode (`gearbox linearize`).
+//! sweep`). A model with switching elements is linearised in the mode its equilibrium is in
+//! ([`StepSpec::mode`] fixes phases), on that mode's own states: a mode with stuck elements
+//! has fewer poles, and the rest of the row is NaN.
 
 use nalgebra::{DMatrix, SVector};
 use thiserror::Error;
@@ -30,7 +31,10 @@ use crate::equilibrium::{EquilibriumOptions, equilibrium};
 use crate::error::AnalysisError;
 use crate::hybrid::{Method, SimError, SimOptions, simulate};
 use crate::linalg::eigenvalues::eigenvalues;
+use crate::linear::linearize_mode::linearize_mode;
 use crate::linear::modal::damped_modes;
+use crate::operating_point::equilibrium_point::equilibrium_point_from;
+use crate::operating_point::{ModeRequest, equilibrium_point};
 use crate::model::Model;
 use crate::model::derivatives::jacobian_x;
 use crate::model::params::{ParamError, ParamSet};
@@ -74,6 +78,9 @@ pub struct StepSpec {
     /// ([`Ode45Options::matlab`]); a stiff model needs [`Method::Rodas`]. The step metrics
     /// use the output points only: dense output, if asked for, is computed and dropped.
     pub method: Method,
+    /// The phases of switching elements fixed at the equilibria (the others decided there by
+    /// the mode logic); the modes are those of the equilibrium's mode.
+    pub mode: ModeRequest,
 }
 
 /// Why a sample failed.
@@ -203,15 +210,28 @@ pub fn evaluate<M: Model<N>, const N: usize>(
         final_mode = traj.segments.last().map(|s| s.mode);
         traj.x.last().copied().unwrap_or_else(SVector::zeros)
     };
-    let step_eq = equilibrium(
-        &model,
-        &params,
-        &spec.step,
-        &EquilibriumOptions::from_guess(x_end),
-    )
-    .map_err(SampleError::StepEquilibrium)?;
-    let y_final = match &final_mode {
-        Some(mode) => model.output_in(k, p, &step_eq.x.data.0[0], &spec.step, mode),
+    let (step_eq, step_mode) = if M::SWITCHES.is_empty() {
+        let eq = equilibrium(
+            &model,
+            &params,
+            &spec.step,
+            &EquilibriumOptions::from_guess(x_end),
+        );
+        (eq.map_err(SampleError::StepEquilibrium)?, None)
+    } else {
+        let (eq, mode) = equilibrium_point_from(
+            &model,
+            &params,
+            &spec.step,
+            &spec.mode,
+            &x_end,
+            final_mode,
+        )
+        .map_err(SampleError::StepEquilibrium)?;
+        (eq, Some(mode))
+    };
+    let y_final = match step_mode.or(final_mode) {
+        Some(mode) => model.output_in(k, p, &step_eq.x.data.0[0], &spec.step, &mode),
         None => model.output(k, p, &step_eq.x.data.0[0]),
     };
     out[0] = y_final;
@@ -232,24 +252,36 @@ pub fn evaluate<M: Model<N>, const N: usize>(
             out[6] = peak_period(t, y);
         }
     }
-    // The operating point and its modes.
-    let x = if spec.at == spec.step {
-        step_eq.x
+    // The operating point and its modes (of its mode, for a switching model).
+    let (x, at_mode) = if spec.at == spec.step {
+        (step_eq.x, step_mode)
+    } else if M::SWITCHES.is_empty() {
+        let eq = equilibrium(&model, &params, &spec.at, &EquilibriumOptions::default());
+        (eq.map_err(SampleError::Equilibrium)?.x, None)
     } else {
-        equilibrium(&model, &params, &spec.at, &EquilibriumOptions::default())
-            .map_err(SampleError::Equilibrium)?
-            .x
+        let (eq, mode) =
+            equilibrium_point(&model, &params, &spec.at, &spec.mode, &SVector::zeros())
+                .map_err(SampleError::Equilibrium)?;
+        (eq.x, Some(mode))
     };
     let q = STEP_QUANTITIES.len();
     out[q..q + N].copy_from_slice(x.as_slice());
-    if M::SWITCHES.is_empty() {
-        let (_, a) = jacobian_x(&model, p, &x, &spec.at);
-        let a = DMatrix::from_column_slice(N, N, a.as_slice());
-        let poles = eigenvalues(&a, "A", "Monte Carlo modes").map_err(SampleError::Modes)?;
-        for (j, m) in damped_modes(&poles).iter().enumerate() {
-            out[q + N + 2 * j] = m.wn;
-            out[q + N + 2 * j + 1] = m.zeta;
+    let poles = match at_mode {
+        None => {
+            let (_, a) = jacobian_x(&model, p, &x, &spec.at);
+            let a = DMatrix::from_column_slice(N, N, a.as_slice());
+            eigenvalues(&a, "A", "Monte Carlo modes").map_err(SampleError::Modes)?
         }
+        Some(mode) => {
+            let out0 = M::OUTPUTS.first().copied().unwrap_or("");
+            linearize_mode(&model, &params, &x, &spec.at, out0, &mode)
+                .and_then(|lin| lin.ss.poles())
+                .map_err(SampleError::Modes)?
+        }
+    };
+    for (j, m) in damped_modes(&poles).iter().enumerate() {
+        out[q + N + 2 * j] = m.wn;
+        out[q + N + 2 * j + 1] = m.zeta;
     }
     Ok(())
 }

@@ -12,7 +12,7 @@ use crate::hybrid::complementarity::{ModeOptions, decide};
 use crate::hybrid::switching::natural_mode;
 use crate::model::derivatives::jacobian_x_in;
 use crate::model::params::ParamSet;
-use crate::model::{Model, SwitchMode};
+use crate::model::{Model, Phase, SwitchKind, SwitchMode};
 
 /// Rounds of "equilibrium in a mode, then the mode decided there" before giving up.
 const MODE_ROUNDS: usize = 8;
@@ -32,6 +32,26 @@ pub fn equilibrium_point<M: Model<N>, const N: usize>(
     request: &ModeRequest,
     guess: &SVector<f64, N>,
 ) -> Result<(Equilibrium<N>, SwitchMode), AnalysisError> {
+    equilibrium_point_from(model, params, u, request, guess, None)
+}
+
+/// [`equilibrium_point`] with a mode to start the mode logic from (the mode a run ended
+/// in, whose state is the guess), tried before the mode the guess suggests.
+///
+/// Errors: as [`equilibrium_point`].
+pub fn equilibrium_point_from<M: Model<N>, const N: usize>(
+    model: &M,
+    params: &M::Params,
+    u: &[f64],
+    request: &ModeRequest,
+    guess: &SVector<f64, N>,
+    hint: Option<SwitchMode>,
+) -> Result<(Equilibrium<N>, SwitchMode), AnalysisError> {
+    if let Some(h) = hint
+        && let Ok(r) = rounds(model, params, u, request, guess, request.apply(&h))
+    {
+        return Ok(r);
+    }
     let first = match attempt(model, params, u, request, guess) {
         Ok(r) => return Ok(r),
         Err(
@@ -108,14 +128,45 @@ fn attempt<M: Model<N>, const N: usize>(
     request: &ModeRequest,
     guess: &SVector<f64, N>,
 ) -> Result<(Equilibrium<N>, SwitchMode), AnalysisError> {
-    let opts = EquilibriumOptions::from_guess(*guess);
     if M::SWITCHES.is_empty() {
+        let opts = EquilibriumOptions::from_guess(*guess);
         return Ok((equilibrium(model, params, u, &opts)?, SwitchMode::new(0)));
     }
     let p = params.values();
+    let natural = request.apply(&natural_mode(model, &p, &guess.data.0[0], u));
+    let first = match rounds(model, params, u, request, guess, natural) {
+        Ok(r) => return Ok(r),
+        Err(e @ AnalysisError::Mode { .. }) => return Err(e),
+        Err(e) => e,
+    };
+    // A guess whose slips are rounding away from zero (the end of a run in a stuck mode)
+    // suggests sliding; start again with every clutch, brake and freewheel held.
+    let mut held = natural;
+    for (i, s) in M::SWITCHES.iter().enumerate() {
+        if !request.fixes(i) && matches!(s.kind, SwitchKind::Clutch | SwitchKind::Freewheel) {
+            held.set_phase(i, Phase::Stuck);
+        }
+    }
+    if held != natural
+        && let Ok(r) = rounds(model, params, u, request, guess, held)
+    {
+        return Ok(r);
+    }
+    Err(first)
+}
+
+/// Equilibrium in a mode, the mode decided there, until they agree, from `mode`.
+fn rounds<M: Model<N>, const N: usize>(
+    model: &M,
+    params: &M::Params,
+    u: &[f64],
+    request: &ModeRequest,
+    guess: &SVector<f64, N>,
+    mut mode: SwitchMode,
+) -> Result<(Equilibrium<N>, SwitchMode), AnalysisError> {
+    let p = params.values();
     let n = M::SWITCHES.len();
     let mut x = *guess;
-    let mut mode = request.apply(&natural_mode(model, &p, &x.data.0[0], u));
     for _ in 0..MODE_ROUNDS {
         let eq = equilibrium_in_mode(model, params, u, &mode, &EquilibriumOptions::from_guess(x))?;
         if request.is_complete(n) {
@@ -143,10 +194,11 @@ fn attempt<M: Model<N>, const N: usize>(
         mode = next;
         x = eq.x;
     }
-    Err(AnalysisError::NoConvergence {
-        iterations: MODE_ROUNDS,
-        residual: f64::NAN,
-        reason: "the mode of the switching elements kept changing between equilibria",
+    Err(AnalysisError::OperatingPoint {
+        reason: format!(
+            "the mode of the switching elements kept changing between equilibria ({} rounds)",
+            MODE_ROUNDS
+        ),
     })
 }
 

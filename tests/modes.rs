@@ -8,7 +8,7 @@
 use gearbox::models::launch;
 use gearbox::nalgebra::{Complex, DMatrix, DVector, SVector};
 use gearbox::{
-    Model, ModeRequest, Normalization, OperatingPointKind, OperatingPointOptions, ParamSet,
+    ModeRequest, Model, Normalization, OperatingPointKind, OperatingPointOptions, ParamSet,
     find_operating_point, linearize_at_point, modes_at_point,
 };
 
@@ -79,8 +79,7 @@ fn hand_state_space(p: &launch::Params, l: &Locked) -> (DMatrix<f64>, DVector<f6
     damping[(0, 0)] += p.b_e;
     damping[(6, 6)] += p.c_r + 2.0 * p.c_a * v.abs();
     let mut a = DMatrix::zeros(13, 13);
-    a.view_mut((0, 0), (7, 7))
-        .copy_from(&(-&minv * damping));
+    a.view_mut((0, 0), (7, 7)).copy_from(&(-&minv * damping));
     a.view_mut((0, 7), (7, 6))
         .copy_from(&(-&minv * l.w.transpose() * kd));
     a.view_mut((7, 0), (6, 7)).copy_from(&l.w);
@@ -135,8 +134,13 @@ fn locked_equilibrium_poles_and_dc_gains_match_the_hand_derivation() {
         .position(|s| *s == "speed(vehicle)")
         .unwrap();
     assert!((op.x[i_v] - v).abs() < 1e-9 * v, "{} vs {v}", op.x[i_v]);
-    let lin = linearize_at_point(&launch::Open, &p, &op, &["vehicle_speed", "halfshaft_twist_left"])
-        .unwrap();
+    let lin = linearize_at_point(
+        &launch::Open,
+        &p,
+        &op,
+        &["vehicle_speed", "halfshaft_twist_left"],
+    )
+    .unwrap();
     assert_eq!(lin.ss.n_states(), 13);
     let (a, b) = hand_state_space(&p, &l);
     let hand = sorted_poles(&a);
@@ -147,7 +151,10 @@ fn locked_equilibrium_poles_and_dc_gains_match_the_hand_derivation() {
     };
     assert_eq!(hand.len(), got.len());
     for (h, g) in hand.iter().zip(&got) {
-        assert!((h - g).norm() <= 1e-7 * h.norm().max(1.0), "pole {g} vs hand {h}");
+        assert!(
+            (h - g).norm() <= 1e-7 * h.norm().max(1.0),
+            "pole {g} vs hand {h}"
+        );
     }
     // DC gains: all relative speeds zero; Ω_v = σρ Ω_E, and the half shaft carries half the
     // road torque, (c_r Ω_v + c_a Ω_v²)/2.
@@ -155,7 +162,11 @@ fn locked_equilibrium_poles_and_dc_gains_match_the_hand_derivation() {
     let dv = g / (p.b_e + g * g * (p.c_r + 2.0 * p.c_a * v));
     let dtwist = (p.c_r + 2.0 * p.c_a * v) / 2.0 * dv / p.k_hl;
     let gains = gearbox::dc_gains(&lin.ss).unwrap();
-    assert!((gains[(0, 0)] - dv).abs() < 1e-9 * dv, "{} vs {dv}", gains[(0, 0)]);
+    assert!(
+        (gains[(0, 0)] - dv).abs() < 1e-9 * dv,
+        "{} vs {dv}",
+        gains[(0, 0)]
+    );
     assert!((gains[(1, 0)] - dtwist).abs() < 1e-9 * dtwist);
     // The hand model's own DC gain agrees (−C A⁻¹ B with C picking Ω_v).
     let x_dc = a.clone().lu().solve(&(-&b)).unwrap();
@@ -174,7 +185,11 @@ fn locked_equilibrium_poles_and_dc_gains_match_the_hand_derivation() {
         let xh = m.lu().solve(&bc).unwrap();
         let bode = fr.bode(0, 0, &[w]).unwrap();
         let db = 20.0 * xh[6].norm().log10();
-        assert!((bode.mag_db[0] - db).abs() < 1e-8, "at {w}: {} vs {db}", bode.mag_db[0]);
+        assert!(
+            (bode.mag_db[0] - db).abs() < 1e-8,
+            "at {w}: {} vs {db}",
+            bode.mag_db[0]
+        );
     }
 }
 
@@ -230,15 +245,18 @@ fn a_slipping_clutch_linearises_with_its_kinetic_torques_slope() {
         at_state: vec![("speed(a)".into(), 50.0), ("speed(b)".into(), 10.0)],
         ..OperatingPointOptions::default()
     };
-    let op = find_operating_point(&slip_pair::Default, &p, &[30.0, 1.0], &opts("c=forward"))
-        .unwrap();
+    let op =
+        find_operating_point(&slip_pair::Default, &p, &[30.0, 1.0], &opts("c=forward")).unwrap();
     let lin = linearize_at_point(&slip_pair::Default, &p, &op, &["slip"]).unwrap();
     let a = &lin.ss.a;
     let b = &lin.ss.b;
     // T_k = (t0 + mu1·w)·engage at w = Ω_a − Ω_b = 40: ∂T_k/∂Ω_a = mu1, ∂T_k/∂Ω_b = −mu1,
     // ∂T_k/∂engage = t0 + mu1·w. j_a Ω̇_a = t_a − T_k; j_b Ω̇_b = T_k − b_b Ω_b.
     let w = 40.0;
-    let ia = slip_pair::Default::STATES.iter().position(|s| *s == "speed(a)").unwrap();
+    let ia = slip_pair::Default::STATES
+        .iter()
+        .position(|s| *s == "speed(a)")
+        .unwrap();
     let ib = 1 - ia;
     let want = [
         (ia, ia, -p.mu1 / p.j_a),
@@ -247,7 +265,11 @@ fn a_slipping_clutch_linearises_with_its_kinetic_torques_slope() {
         (ib, ib, (-p.mu1 - p.b_b) / p.j_b),
     ];
     for (i, j, v) in want {
-        assert!((a[(i, j)] - v).abs() < 1e-12, "A[{i},{j}] = {} vs {v}", a[(i, j)]);
+        assert!(
+            (a[(i, j)] - v).abs() < 1e-12,
+            "A[{i},{j}] = {} vs {v}",
+            a[(i, j)]
+        );
     }
     assert!((b[(ia, 0)] - 1.0 / p.j_a).abs() < 1e-12);
     assert!((b[(ia, 1)] + (p.t0 + p.mu1 * w) / p.j_a).abs() < 1e-12);
@@ -255,9 +277,12 @@ fn a_slipping_clutch_linearises_with_its_kinetic_torques_slope() {
     // With a constant capacity (mu1 = 0) the slip does not enter: A is the drag alone.
     let mut p0 = p.clone();
     p0.mu1 = 0.0;
-    let op0 = find_operating_point(&slip_pair::Default, &p0, &[30.0, 1.0], &opts("c=forward"))
-        .unwrap();
-    let a0 = linearize_at_point(&slip_pair::Default, &p0, &op0, &["slip"]).unwrap().ss.a;
+    let op0 =
+        find_operating_point(&slip_pair::Default, &p0, &[30.0, 1.0], &opts("c=forward")).unwrap();
+    let a0 = linearize_at_point(&slip_pair::Default, &p0, &op0, &["slip"])
+        .unwrap()
+        .ss
+        .a;
     assert_eq!(a0[(ia, ia)], 0.0);
     assert_eq!(a0[(ia, ib)], 0.0);
     assert!((a0[(ib, ib)] + p.b_b / p.j_b).abs() < 1e-15);
@@ -302,7 +327,7 @@ fn steady_acceleration_of_a_free_chain_is_the_torque_over_the_reflected_inertia(
     let p = free_chain::Params::default();
     let t = 12.0;
     let op = find_operating_point(
-        &free_chain::Default,
+        &free_chain::Rigid,
         &p,
         &[t],
         &OperatingPointOptions {
@@ -315,7 +340,7 @@ fn steady_acceleration_of_a_free_chain_is_the_torque_over_the_reflected_inertia(
     let rho = p.r1 / p.r2;
     let j_ref = p.j1 + p.jg1 + rho * rho * (p.jg2 + p.j3);
     let alpha = t / j_ref;
-    let s = free_chain::Default::STATES;
+    let s = free_chain::Rigid::STATES;
     let rates = op.acceleration.unwrap();
     assert!((rates[state(&s, "speed(motor)")] - alpha).abs() < 1e-12 * alpha);
     assert!((op.x[state(&s, "speed(motor)")] - 30.0).abs() < 1e-12);
@@ -351,12 +376,18 @@ fn steady_acceleration_of_the_locked_launch_from_rest() {
     assert!((rates[state(&s, "speed(engine)")] - alpha).abs() < 1e-10 * alpha);
     assert!((rates[state(&s, "speed(vehicle)")] - g * alpha).abs() < 1e-10 * alpha);
     let loads = [
-        ("deflection(damper_spring)", (T_E - (p.j_e + p.j_cd) * alpha) / p.k_c),
+        (
+            "deflection(damper_spring)",
+            (T_E - (p.j_e + p.j_cd) * alpha) / p.k_c,
+        ),
         (
             "deflection(propshaft)",
             (p.j_fp + sigma * sigma * wheel_side) * rho * alpha / p.k_p,
         ),
-        ("deflection(half_l)", (p.j_w + p.j_v / 2.0) * g * alpha / p.k_hl),
+        (
+            "deflection(half_l)",
+            (p.j_w + p.j_v / 2.0) * g * alpha / p.k_hl,
+        ),
         ("deflection(tyre_r)", p.j_v / 2.0 * g * alpha / p.k_t),
     ];
     for (name, want) in loads {
@@ -368,8 +399,15 @@ fn steady_acceleration_of_the_locked_launch_from_rest() {
 #[test]
 fn at_time_linearises_at_the_state_simulate_reports() {
     let common = [
-        "launch", "--input", "t_e=100", "--input", "engage=ramp(0,1,0.5)", "--solver",
-        "stiff", "--t-end", "3",
+        "launch",
+        "--input",
+        "t_e=100",
+        "--input",
+        "engage=ramp(0,1,0,0.5)",
+        "--solver",
+        "stiff",
+        "--t-end",
+        "3",
     ];
     let sim = json(&[&["simulate"], &common[..], &["--times", "2.5", "--json"]].concat());
     let x_sim = nums(&sim["samples"][0]["x"]);
@@ -406,7 +444,10 @@ fn at_time_linearises_at_the_state_simulate_reports() {
     for (i, row) in a.iter().enumerate() {
         for (j, v) in row.iter().enumerate() {
             let w = want.ss.a[(i, j)];
-            assert!((v - w).abs() <= 1e-10 * w.abs().max(1.0), "A[{i},{j}] {v} vs {w}");
+            assert!(
+                (v - w).abs() <= 1e-10 * w.abs().max(1.0),
+                "A[{i},{j}] {v} vs {w}"
+            );
         }
     }
 }
@@ -414,9 +455,30 @@ fn at_time_linearises_at_the_state_simulate_reports() {
 #[test]
 fn the_launch_through_the_commands_in_its_stuck_mode_both_ways() {
     for cmd in [
-        &["linearize", "launch", "--input", "t_e=100", "--input", "engage=1", "--json"][..],
-        &["bode", "launch", "--input", "t_e=100", "--input", "engage=1", "--json", "--output", "vehicle_speed"],
-        &["sweep", "launch", "--param", "k_p", "--from", "5000", "--to", "20000", "--points", "3", "--at", "100", "--input", "engage=1", "--json"],
+        &[
+            "linearize",
+            "launch",
+            "--input",
+            "t_e=100",
+            "--input",
+            "engage=1",
+            "--json",
+        ][..],
+        &[
+            "bode",
+            "launch",
+            "--input",
+            "t_e=100",
+            "--input",
+            "engage=1",
+            "--json",
+            "--output",
+            "vehicle_speed",
+        ],
+        &[
+            "sweep", "launch", "--param", "k_p", "--from", "5000", "--to", "20000", "--points",
+            "3", "--at", "100", "--input", "engage=1", "--json",
+        ],
     ] {
         let found = json(cmd);
         let asked = json(&[cmd, &["--mode", "clutch=stuck"]].concat());
@@ -429,19 +491,106 @@ fn the_launch_through_the_commands_in_its_stuck_mode_both_ways() {
 
 #[test]
 fn mode_and_operating_point_mistakes_are_one_line_errors() {
-    let base = ["linearize", "launch", "--input", "t_e=100", "--input", "engage=1"];
+    let base = [
+        "linearize",
+        "launch",
+        "--input",
+        "t_e=100",
+        "--input",
+        "engage=1",
+    ];
     let e = fails(&[&base[..], &["--mode", "clutsh=stuck"]].concat(), 2);
-    assert!(e.contains("`clutsh` is not a switching element") && e.contains("clutch"), "{e}");
+    assert!(
+        e.contains("`clutsh` is not a switching element") && e.contains("clutch"),
+        "{e}"
+    );
     let e = fails(&[&base[..], &["--mode", "clutch=locked"]].concat(), 2);
     assert!(e.contains("has no phase `locked`"), "{e}");
     // 100 N·m into a clutch of 0.1 × 250 × 1.25 = 31.25 N·m static capacity.
     let e = fails(
-        &["linearize", "launch", "--input", "t_e=100", "--input", "engage=0.1", "--mode", "clutch=stuck"],
+        &[
+            "linearize",
+            "launch",
+            "--input",
+            "t_e=100",
+            "--input",
+            "engage=0.1",
+            "--mode",
+            "clutch=stuck",
+        ],
         2,
     );
     assert!(e.contains("cannot be stuck") && e.contains("3.125"), "{e}");
-    let e = fails(&[&base[..], &["--at-time", "7", "--t-end", "5"]].concat(), 2);
+    let e = fails(
+        &[&base[..], &["--at-time", "7", "--t-end", "5"]].concat(),
+        2,
+    );
     assert!(e.contains("--at-time 7 is outside the run [0, 5]"), "{e}");
     let e = fails(&[&base[..], &["--guess", "speed(wheel_x)=3"]].concat(), 2);
     assert!(e.contains("--guess") && e.contains("wheel_x"), "{e}");
+}
+
+/// The locked launch derived by hand, in the declaration's states (q1 engine, q2 disc,
+/// q3 g_in, q4 fd_pinion, q5 side_l, q6 wheel_l, q7 wheel_r, q8 vehicle, q9–q14 the
+/// deflections of damper_spring, propshaft, half_l, half_r, tyre_l, tyre_r): engine and disc
+/// turn together (q1 = q2) as one inertia j_e + j_cd.
+fn locked_launch_by_hand(p: &launch::Params, q: &[f64; 14], u: &[f64]) -> [f64; 14] {
+    let (rho, sigma) = (p.r_1 / p.r_2, p.r_fp / p.r_fr);
+    let t_c = p.k_c * q[8] + p.c_c * (q[1] - q[2]);
+    let t_p = p.k_p * q[9] + p.c_p * (rho * q[2] - q[3]);
+    let w_sr = 2.0 * sigma * q[3] - q[4];
+    let t_hl = p.k_hl * q[10] + p.c_h * (q[4] - q[5]);
+    let t_hr = p.k_hr * q[11] + p.c_h * (w_sr - q[6]);
+    let t_tl = p.k_t * q[12] + p.c_t * (q[5] - q[7]);
+    let t_tr = p.k_t * q[13] + p.c_t * (q[6] - q[7]);
+    let road = p.c_r * q[7] + p.c_a * q[7] * q[7].abs();
+    let engine = (u[0] - p.b_e * q[0] - t_c) / (p.j_e + p.j_cd);
+    // The differential block over (Ω_fp, Ω_sl): Ω_case = σΩ_fp, Ω_sr = 2σΩ_fp − Ω_sl.
+    let m11 = p.j_fp + sigma * sigma * p.j_d + 4.0 * sigma * sigma * p.j_sg;
+    let m12 = -2.0 * sigma * p.j_sg;
+    let m22 = 2.0 * p.j_sg;
+    let f1 = t_p - 2.0 * sigma * t_hr;
+    let f2 = -t_hl + t_hr;
+    let det = m11 * m22 - m12 * m12;
+    [
+        engine,
+        engine,
+        (t_c - rho * t_p) / (p.j_g1 + rho * rho * p.j_g2),
+        (m22 * f1 - m12 * f2) / det,
+        (m11 * f2 - m12 * f1) / det,
+        (t_hl - t_tl) / p.j_w,
+        (t_hr - t_tr) / p.j_w,
+        (t_tl + t_tr - road) / p.j_v,
+        q[1] - q[2],
+        rho * q[2] - q[3],
+        q[4] - q[5],
+        w_sr - q[6],
+        q[5] - q[7],
+        q[6] - q[7],
+    ]
+}
+
+#[test]
+fn a_hand_derivation_of_the_locked_launch_verifies_in_the_stuck_mode() {
+    use gearbox::{VerifyOptions, verify_rhs};
+    let hand = |p: &launch::Params, q: &[f64; 14], u: &[f64]| locked_launch_by_hand(p, q, u);
+    let stuck = VerifyOptions {
+        samples: 300,
+        mode: vec!["clutch=stuck".into()],
+        ..VerifyOptions::default()
+    };
+    let report = verify_rhs(&launch::Open, hand, &stuck).unwrap();
+    assert!(report.ok().is_ok(), "{report}");
+    // In the natural mode the clutch slips, and the locked derivation does not hold.
+    let natural = VerifyOptions {
+        samples: 50,
+        ..VerifyOptions::default()
+    };
+    let report = verify_rhs(&launch::Open, hand, &natural).unwrap();
+    assert!(report.ok().is_err());
+    let bad = VerifyOptions {
+        mode: vec!["clutch=glued".into()],
+        ..VerifyOptions::default()
+    };
+    assert!(verify_rhs(&launch::Open, hand, &bad).is_err());
 }

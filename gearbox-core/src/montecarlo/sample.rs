@@ -33,8 +33,6 @@ use crate::hybrid::{Method, SimError, SimOptions, simulate};
 use crate::linalg::eigenvalues::eigenvalues;
 use crate::linear::linearize_mode::linearize_mode;
 use crate::linear::modal::damped_modes;
-use crate::operating_point::equilibrium_point::equilibrium_point_from;
-use crate::operating_point::{ModeRequest, equilibrium_point};
 use crate::model::Model;
 use crate::model::derivatives::jacobian_x;
 use crate::model::params::{ParamError, ParamSet};
@@ -46,6 +44,8 @@ use crate::ode::ode45::Ode45Options;
 use crate::ode::ode45::{ode45, ode45_reusing};
 use crate::ode::rodas::rodas;
 use crate::ode::system::Plant;
+use crate::operating_point::equilibrium_point::equilibrium_point_from;
+use crate::operating_point::{ModeRequest, equilibrium_point};
 use crate::signal::Signal;
 use crate::step_metrics::StepInfoOptions;
 use crate::step_metrics::check_samples;
@@ -219,15 +219,9 @@ pub fn evaluate<M: Model<N>, const N: usize>(
         );
         (eq.map_err(SampleError::StepEquilibrium)?, None)
     } else {
-        let (eq, mode) = equilibrium_point_from(
-            &model,
-            &params,
-            &spec.step,
-            &spec.mode,
-            &x_end,
-            final_mode,
-        )
-        .map_err(SampleError::StepEquilibrium)?;
+        let (eq, mode) =
+            equilibrium_point_from(&model, &params, &spec.step, &spec.mode, &x_end, final_mode)
+                .map_err(SampleError::StepEquilibrium)?;
         (eq, Some(mode))
     };
     let y_final = match step_mode.or(final_mode) {

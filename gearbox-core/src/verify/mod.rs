@@ -114,9 +114,14 @@ pub use report::{Compared, EquationCheck, Sample, VerifyReport};
 use nalgebra::SVector;
 
 use crate::Model;
-use crate::model::derivatives::jacobian_x;
+use crate::hybrid::switching::natural_mode;
+use crate::model::SwitchMode;
+use crate::model::derivatives::jacobian_x_in;
 use crate::model::params::ParamSet;
+use crate::model::stuck_constraints::mode_elimination;
+use crate::operating_point::ModeRequest;
 use compare::compare;
+use sampling::Point;
 use sampling::points;
 
 /// Compare the generated right-hand side of `model` with a hand-derived one,
@@ -137,11 +142,15 @@ where
     F: HandRhs<M, N, How>,
 {
     opts.check()?;
-    let pts = points::<M, N>(opts);
+    let request = request::<M, N>(opts)?;
+    let pts = in_mode(model, points::<M, N>(opts), &request);
     let values: Vec<Vec<(f64, f64)>> = pts
         .iter()
         .map(|pt| {
-            let g = model.rhs(&pt.p, &pt.x, &pt.u);
+            let g = match &request {
+                Some(r) => model.rhs_in(&pt.p, &pt.x, &pt.u, &mode_of(model, pt, r)),
+                None => model.rhs(&pt.p, &pt.x, &pt.u),
+            };
             let h = hand.eval(&pt.p, &pt.x, &pt.u);
             g.into_iter().zip(h).collect()
         })
@@ -170,11 +179,13 @@ where
     H: HandJacobian<M, N, How>,
 {
     opts.check()?;
-    let pts = points::<M, N>(opts);
+    let request = request::<M, N>(opts)?;
+    let pts = in_mode(model, points::<M, N>(opts), &request);
     let values: Vec<Vec<(f64, f64)>> = pts
         .iter()
         .map(|pt| {
-            let (_, a) = jacobian_x(model, &pt.p, &SVector::from(pt.x), &pt.u);
+            let mode = request.as_ref().map(|r| mode_of(model, pt, r));
+            let (_, a) = jacobian_x_in(model, &pt.p, &SVector::from(pt.x), &pt.u, mode.as_ref());
             let h = hand.eval(&pt.p, &pt.x, &pt.u);
             (0..N * N)
                 .map(|k| (a[(k / N, k % N)], h[k / N][k % N]))
@@ -265,4 +276,47 @@ where
             Err(_) => [[f64::NAN; N]; N],
         }
     }
+}
+
+/// The mode request of the options (`None` without one).
+fn request<M: Model<N>, const N: usize>(
+    opts: &VerifyOptions,
+) -> Result<Option<ModeRequest>, VerifyError> {
+    if opts.mode.is_empty() {
+        return Ok(None);
+    }
+    ModeRequest::parse::<M, N>(&opts.mode)
+        .map(Some)
+        .map_err(|e| VerifyError::InvalidOptions {
+            what: e.to_string(),
+        })
+}
+
+/// A sample's mode: its natural phases with the requested ones.
+fn mode_of<M: Model<N>, const N: usize>(model: &M, pt: &Point<N>, r: &ModeRequest) -> SwitchMode {
+    r.apply(&natural_mode(model, &pt.p, &pt.x, &pt.u))
+}
+
+/// The samples moved onto the constraints of the mode's stuck elements (`x = Q x_kept`).
+fn in_mode<M: Model<N>, const N: usize>(
+    model: &M,
+    pts: Vec<Point<N>>,
+    request: &Option<ModeRequest>,
+) -> Vec<Point<N>> {
+    let Some(r) = request else {
+        return pts;
+    };
+    pts.into_iter()
+        .map(|mut pt| {
+            let mode = mode_of(model, &pt, r);
+            let e = mode_elimination(model, &pt.p, &pt.u, &mode);
+            if !e.is_identity() {
+                let kept: Vec<f64> = e.kept.iter().map(|&k| pt.x[k]).collect();
+                for i in 0..N {
+                    pt.x[i] = (0..kept.len()).map(|c| e.q[(i, c)] * kept[c]).sum();
+                }
+            }
+            pt
+        })
+        .collect()
 }

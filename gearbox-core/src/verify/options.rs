@@ -29,6 +29,12 @@ pub struct VerifyOptions {
     pub input_range: f64,
     /// Largest relative mismatch accepted. Default `1e-10`; must be `≥ 0` (not NaN).
     pub tolerance: f64,
+    /// The mode to verify in, `ELEMENT=PHASE` per switching element (`clutch=stuck`); the
+    /// elements not named are in their natural phase at each sample (the smooth model's
+    /// equations where there are none). In a mode with stuck elements the samples lie on
+    /// the mode's constraints (each stuck slip zero), and a hand derivation of the locked
+    /// train is compared with the declaration's equations in that mode. Default: none.
+    pub mode: Vec<String>,
 }
 
 impl Default for VerifyOptions {
@@ -41,6 +47,7 @@ impl Default for VerifyOptions {
             length_scale: 1e-5,
             input_range: 50.0,
             tolerance: 1e-10,
+            mode: Vec::new(),
         }
     }
 }

@@ -5,13 +5,15 @@
 use std::collections::HashSet;
 
 use proc_macro2::{Span, TokenStream, TokenTree};
-use quote::{ToTokens, quote_spanned};
+use quote::quote_spanned;
 use syn::spanned::Spanned;
 use syn::visit::Visit;
 use syn::visit_mut::VisitMut;
 use syn::{Expr, Lit};
 
 use crate::ctxt::Ctxt;
+
+pub mod print;
 
 /// Report every single-segment identifier of `expr` that is neither in `known` nor bound
 /// inside the expression itself (a `let` or closure parameter).
@@ -179,9 +181,21 @@ pub fn text(tokens: &TokenStream) -> String {
     tidy(&tokens.to_string())
 }
 
-/// Text of `expr` with the identifier `var` replaced by `replacement` (already
-/// parenthesised if needed).
+/// The readable text of a user expression, printed from its syntax tree with the
+/// parentheses its precedence needs (see [`print`]).
+pub fn expr_text(expr: &Expr) -> String {
+    print::expr_text(expr, None)
+}
+
+/// Text of `expr` with the identifier `var` replaced by `replacement`, printed from the
+/// syntax tree: the replacement is parenthesised where its precedence needs it.
 pub fn text_substituted(expr: &Expr, var: &str, replacement: &str) -> String {
+    print::expr_text(expr, Some((var, replacement)))
+}
+
+/// The tokens as tidy text with the identifier `var` replaced by `replacement` (already
+/// parenthesised): for what [`print`] does not print from the tree (a block, a cast).
+fn tokens_substituted(ts: TokenStream, var: &str, replacement: &str) -> String {
     fn subst(ts: TokenStream, var: &str, rep: &str, out: &mut String) {
         for tt in ts {
             match tt {
@@ -214,7 +228,7 @@ pub fn text_substituted(expr: &Expr, var: &str, replacement: &str) -> String {
         }
     }
     let mut s = String::new();
-    subst(expr.to_token_stream(), var, replacement, &mut s);
+    subst(ts, var, replacement, &mut s);
     tidy(&s)
 }
 

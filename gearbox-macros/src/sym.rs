@@ -344,13 +344,20 @@ impl Sym {
         self.text_prec(0)
     }
 
+    /// Readable text in a place that needs precedence `outer` (0 a term of a sum, 1 a
+    /// factor of a quotient's numerator or a negated term, 2 a factor): parenthesised if
+    /// its own is lower.
+    pub fn text_in(&self, outer: u8) -> String {
+        self.text_prec(outer)
+    }
+
     /// Precedence: 0 sum, 1 product, 2 atom.
     fn text_prec(&self, outer: u8) -> String {
         let (s, prec) = match self {
             Sym::Num(v) => (fmt_num(*v), 2),
             Sym::Name(n) => match &n.inline {
                 Some(s) => return s.text_prec(outer),
-                None => (n.text.clone(), 2),
+                None => (n.text.clone(), text_level(&n.text)),
             },
             Sym::Add(t) => {
                 let mut s = String::new();
@@ -371,8 +378,9 @@ impl Sym {
             Sym::Mul(f) => {
                 // Collapse repeated factors into powers: j2*rho*rho → j2*rho^2.
                 let mut parts: Vec<(String, u32)> = Vec::new();
-                for x in f {
-                    let xs = if matches!(x.resolved(), Sym::Mul(_)) {
+                for (i, x) in f.iter().enumerate() {
+                    // The first factor may be a product itself (left to right: `a/b*c`).
+                    let xs = if i == 0 || matches!(x.resolved(), Sym::Mul(_)) {
                         x.text_prec(1)
                     } else {
                         x.text_prec(2)
@@ -390,15 +398,22 @@ impl Sym {
                 (s, 1)
             }
             Sym::Div(a, b) => (format!("{}/{}", a.text_prec(1), b.text_prec(2)), 1),
-            Sym::Raw(t, _) => (t.clone(), if is_atom(t) { 2 } else { 0 }),
+            Sym::Raw(t, _) => (t.clone(), text_level(t)),
         };
         if prec < outer { format!("({s})") } else { s }
     }
 }
 
-fn is_atom(t: &str) -> bool {
-    t.chars()
-        .all(|c| c.is_alphanumeric() || c == '_' || c == '.')
+/// The level of a text that stands for a value (a compound user value, a law): what its
+/// own operators make it, so that `c - beta/m` multiplied is parenthesised. A negation
+/// counts as a product (`a*(-x)`).
+fn text_level(t: &str) -> u8 {
+    use crate::expr::print::{ATOM, SUM, text_precedence};
+    match text_precedence(t) {
+        SUM => 0,
+        ATOM => 2,
+        _ => 1,
+    }
 }
 
 pub fn fmt_num(v: f64) -> String {

@@ -18,9 +18,17 @@
 //!
 //! **Output.** A table; `--json` with `model, variant, mesh, teeth, speed_param, at,
 //! points[]{rpm, speed, mesh_hz, mean, amplitude, harmonics[3], peak_to_peak,
-//! max_multiplier, stability, stable, min_force, separation, iterations}, failed[]{rpm,
-//! error}, unstable_bands[]{from_hz, to_hz}`; `--csv FILE`; `--svg FILE` the curves against
-//! the mesh frequency (µm), unstable points marked.
+//! max_multiplier, multipliers[]{re, im, abs}, stability, stable, min_force, separation,
+//! iterations}, failed[]{rpm, error}, unstable_bands[]{from_hz, to_hz}`; `--csv FILE`
+//! (with the multipliers' moduli in its last column); `--svg FILE` the curves against the
+//! mesh frequency (µm), unstable points marked.
+//!
+//! **Verdict.** `multipliers` are the orbit's nontrivial Floquet multipliers (the `N − 1` of
+//! the Poincaré map on the mesh phase, the trivial 1 along the flow removed), largest
+//! first; `stability` is `stable` when all lie inside the unit circle by more than the
+//! verdict's tolerance (1e-6), `unstable` when one lies outside by more, else `marginal`
+//! (a multiplier on the circle: a free rotation, a band's edge). `stable` is `true` exactly
+//! when `stability` is `stable`, the same verdict as `gearbox periodic`'s.
 
 use std::path::PathBuf;
 
@@ -265,6 +273,7 @@ impl VariantVisitor for Visit<'_> {
                 "max_multiplier [-]",
                 "stability",
                 "min_force [N]",
+                "multipliers |μ| [-]",
             ])
             .map_err(err)?;
             for (n, p) in &good {
@@ -277,6 +286,11 @@ impl VariantVisitor for Visit<'_> {
                     p.max_multiplier.to_string(),
                     p.stability.as_str().to_string(),
                     p.min_force.map_or(String::new(), |f| f.to_string()),
+                    p.multipliers
+                        .iter()
+                        .map(|z| z.norm().to_string())
+                        .collect::<Vec<_>>()
+                        .join(" "),
                 ])
                 .map_err(err)?;
             }
@@ -297,8 +311,11 @@ impl VariantVisitor for Visit<'_> {
                     "rpm": n, "speed": p.speed, "mesh_hz": p.mesh_hz, "mean": p.mean,
                     "amplitude": p.amplitude, "harmonics": p.harmonics,
                     "peak_to_peak": p.peak_to_peak, "max_multiplier": p.max_multiplier,
+                    "multipliers": p.multipliers.iter().map(|z| json!({
+                        "re": z.re, "im": z.im, "abs": z.norm(),
+                    })).collect::<Vec<_>>(),
                     "stability": p.stability.as_str(),
-                    "stable": p.stability != Stability::Unstable,
+                    "stable": p.stability == Stability::Stable,
                     "min_force": p.min_force, "separation": separation(p),
                     "iterations": p.iterations,
                 })).collect::<Vec<_>>(),
@@ -306,14 +323,19 @@ impl VariantVisitor for Visit<'_> {
                 "unstable_bands": bands.iter().map(|(f, t)| json!({"from_hz": f, "to_hz": t})).collect::<Vec<_>>(),
             }));
         }
+        let inputs = M::INPUTS
+            .iter()
+            .zip(&u)
+            .map(|(n, v)| format!("{n} = {v}"))
+            .collect::<Vec<_>>()
+            .join(", ");
         outln!(
-            "{} / {}: DTE of mesh {} ({} teeth) against its mean speed, {} = {:?}",
+            "{} / {}: DTE of mesh {} ({} teeth) against its mean speed{}{inputs}",
             M::TRAIN,
             M::VARIANT,
             a.mesh,
             mesh.teeth,
-            M::INPUTS.first().copied().unwrap_or("-"),
-            u
+            if inputs.is_empty() { "" } else { ", " },
         );
         outln!(
             "  {:>10} {:>10} {:>12} {:>12} {:>12} {:>9}  flags",

@@ -11,13 +11,18 @@
 //! steady state with the phase frozen (or the equilibrium at the inputs' values at t = 0),
 //! with the monodromy matrix from the variational equations and the exact Jacobian. The
 //! multipliers are those of the monodromy (of the Poincaré map for a phase, the trivial 1
-//! along the flow removed); `stable` when all lie inside the unit circle.
+//! along the flow removed). Newton has converged when every state closes to its own
+//! integration tolerance: the RMS of `rᵢ/(atol + rtol·|xᵢ|)` (`scaled_residual`) is at
+//! most 1, so a mesh vibration of picometres is not lost in mean speeds of hundreds of
+//! rad/s. `stability` is `stable` when every multiplier lies inside the unit circle by more
+//! than the verdict's tolerance (1e-6), `unstable` when one lies outside by more, else
+//! `marginal`; `stable` is `true` exactly when `stability` is `stable` (as in `gearbox dte`).
 //!
 //! **Output.** The orbit's start, the multipliers and verdict, and one `--output` over the
 //! period: mean, harmonics 1 ..= `--harmonics` (amplitude, phase) and peak-to-peak; `--json`
 //! with `model, variant, condition ("phase" | "inputs"), period, frequency_hz, x0{STATE: v},
-//! multipliers[]{re, im, abs}, spectral_radius, stability, stable, iterations, residual,
-//! output{name, mean, harmonics[]{k, amplitude, phase}, peak_to_peak, min, max}`; `--csv
+//! multipliers[]{re, im, abs}, spectral_radius, stability, stable, iterations, residual
+//! (‖r‖₂), scaled_residual, output{name, mean, harmonics[]{k, amplitude, phase}, peak_to_peak, min, max}`; `--csv
 //! FILE` the sampled period; `--svg FILE` the output over it.
 
 use std::path::PathBuf;
@@ -228,6 +233,7 @@ impl VariantVisitor for Visit<'_> {
                 "stable": orbit.stability == Stability::Stable,
                 "iterations": orbit.iterations,
                 "residual": orbit.residual,
+                "scaled_residual": orbit.scaled_residual,
                 "output": {
                     "name": name,
                     "mean": f.mean,
@@ -241,7 +247,7 @@ impl VariantVisitor for Visit<'_> {
             }));
         }
         outln!(
-            "{} / {}: periodic orbit ({}), period {:.9e} s ({:.6} Hz), {} Newton iterations, residual {:.2e}",
+            "{} / {}: periodic orbit ({}), period {:.9e} s ({:.6} Hz), {} Newton iterations, residual {:.2e} (scaled {:.2e})",
             M::TRAIN,
             M::VARIANT,
             if phase.is_some() {
@@ -252,7 +258,8 @@ impl VariantVisitor for Visit<'_> {
             orbit.period,
             1.0 / orbit.period,
             orbit.iterations,
-            orbit.residual
+            orbit.residual,
+            orbit.scaled_residual
         );
         outln!(
             "  Floquet multipliers (largest |μ| = {:.9}): {}",

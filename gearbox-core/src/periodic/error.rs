@@ -38,14 +38,15 @@ pub enum PeriodicError {
     /// Newton's iteration on the shooting residual stopped without meeting its tolerance.
     #[error(
         "periodic orbit: shooting Newton did not converge after {iterations} iterations \
-         ({reason}); residual ‖r‖₂ = {residual:e}, tolerance {tolerance:e}"
+         ({reason}); scaled residual {residual:e} (RMS of rᵢ/(atol + rtol·|xᵢ|)), tolerance {tolerance:e}"
     )]
     NoConvergence {
         /// Newton steps taken.
         iterations: usize,
-        /// `‖r‖₂` at the last iterate.
+        /// The scaled residual at the last iterate (the RMS of `rᵢ/(atol + rtol·|xᵢ|)`, see
+        /// [`scaled_residual`](super::scaled_residual)).
         residual: f64,
-        /// The tolerance it had to meet, `tol · (1 + ‖x0‖₂)` at the last iterate.
+        /// The tolerance it had to meet, `tol`.
         tolerance: f64,
         /// Why it stopped: the iteration cap, or no decrease along the Newton step.
         reason: &'static str,

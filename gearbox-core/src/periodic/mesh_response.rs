@@ -67,10 +67,12 @@ pub struct DteOptions {
     /// ratio, instead of running into the integrator's step cap. Default 500.
     pub max_cycles: f64,
     /// The shooting solver's options. Default [`ShootingOptions::default`] with the
-    /// integration at `rtol` 1e-12, `atol` 1e-15 and the Newton tolerance `tol` 1e-8: the
-    /// residual is dominated by the speeds (hundreds of rad/s) while the DTE is of microns,
-    /// so the residual's floor is the speeds' integration error; the DTE's accuracy is the
-    /// integration's (`atol` on metres).
+    /// integration at `rtol` 1e-12 and `atol` 1e-18 (`rtol` of a micron, a mesh's static
+    /// deflection: a vibration of picometres about it is integrated to 1e-6 of itself, at
+    /// no cost in steps, which the speeds and the monodromy set). Newton's residual is
+    /// judged per state on those scales (the deflection on its own, the mean speeds of
+    /// hundreds of rad/s on `rtol`), so the orbit's DTE is closed however small the
+    /// excitation.
     pub shooting: ShootingOptions,
 }
 
@@ -81,8 +83,7 @@ impl Default for DteOptions {
             max_cycles: 500.0,
             shooting: ShootingOptions {
                 rtol: 1e-12,
-                atol: 1e-15,
-                tol: 1e-8,
+                atol: 1e-18,
                 ..ShootingOptions::default()
             },
         }
@@ -106,6 +107,9 @@ pub struct DtePoint {
     pub peak_to_peak: f64,
     /// Largest Floquet multiplier modulus.
     pub max_multiplier: f64,
+    /// The nontrivial Floquet multipliers of the orbit, largest modulus first (the `N − 1`
+    /// of the Poincaré map on the mesh phase: the trivial 1 along the flow removed).
+    pub multipliers: Vec<nalgebra::Complex<f64>>,
     /// Floquet verdict.
     pub stability: Stability,
     /// Smallest contact force over the period, where the model has a `torque(MESH)` output.
@@ -210,6 +214,7 @@ pub fn dte_sweep<M: Model<N>, const N: usize>(
                     harmonics: [amp(0), amp(1), amp(2)],
                     peak_to_peak: peak_to_peak(&y).map_err(|e| e.to_string())?,
                     max_multiplier: orbit.spectral_radius(),
+                    multipliers: orbit.multipliers.clone(),
                     stability: orbit.stability,
                     min_force,
                     iterations: orbit.iterations,

@@ -26,7 +26,11 @@
 //! is therefore the minimum-norm least-squares solution of `(∂r/∂z) Δ = −r`, by the SVD with
 //! singular values below `svd_cutoff · σ_max` treated as zero, so the iteration converges to
 //! the member of the family nearest the guess. The step is halved (at most `max_halvings`
-//! times) until `‖r‖₂` decreases. Convergence: `‖r‖₂ ≤ tol · (1 + ‖x0‖₂)`.
+//! times) until the residual decreases. **Convergence** is judged per state on its own scale,
+//! as the integrator judges its error: the RMS of `rᵢ / (atol + rtol·max(|x0ᵢ|, |xᵢ(T)|))`
+//! must be `≤ tol` ([`scaled_residual`]). The states of a gear train mix units and sizes
+//! (mean speeds of hundreds of rad/s, a mesh's vibration of picometres): a plain `‖r‖₂`
+//! is the speeds', and would accept a guess whose deflection has not closed at all.
 //!
 //! **Floquet multipliers** ([`floquet`](mod@floquet)): the eigenvalues of `Φ` (Floquet's
 //! theorem: `Φ = e^{TR}`); a perturbation is multiplied by them once per period. For
@@ -87,7 +91,7 @@ pub use floquet::{
     spectral_radius, stability,
 };
 pub use harmonics::{Fourier, Harmonic, extrema, fourier, harmonic, mean, peak_to_peak};
-pub use shooting::{OrbitSamples, PeriodicOrbit, monodromy, sample_orbit, shoot};
+pub use shooting::{OrbitSamples, PeriodicOrbit, monodromy, sample_orbit, scaled_residual, shoot};
 
 /// The period condition of [`shoot`] (see the module documentation).
 #[cfg_attr(feature = "serde", derive(serde::Serialize))]
@@ -121,10 +125,12 @@ pub struct ShootingOptions {
     pub max_step: Option<f64>,
     /// Step attempts per integration of one period. Default `100_000`.
     pub max_steps: usize,
-    /// Newton tolerance: converged when `‖r‖₂ ≤ tol · (1 + ‖x0‖₂)`. Default `1e-10`. Newton
-    /// solves the *discrete* shooting equations (`Φ` is the derivative of the computed
-    /// flow), which it can drive to rounding level; how close the orbit is to the exact one
-    /// is then the integration's global error, set by `rtol` and `atol`.
+    /// Newton tolerance on the [`scaled_residual`]: converged when the RMS over the states
+    /// of `rᵢ / (atol + rtol·max(|x0ᵢ|, |xᵢ(T)|))` is `≤ tol`, every state closing to
+    /// about its own integration tolerance. Default `1`. Newton solves the *discrete*
+    /// shooting equations (`Φ` is the derivative of the computed flow), which it can drive
+    /// to rounding level; how close the orbit is to the exact one is then the
+    /// integration's global error, set by `rtol` and `atol`.
     pub tol: f64,
     /// Newton steps (monodromy evaluations after the first). Default `25`.
     pub max_iter: usize,
@@ -147,7 +153,7 @@ impl Default for ShootingOptions {
             atol: 1e-12,
             max_step: None,
             max_steps: 100_000,
-            tol: 1e-10,
+            tol: 1.0,
             max_iter: 25,
             max_halvings: 20,
             svd_cutoff: 1e-8,

@@ -32,8 +32,11 @@ pub struct PeriodicOrbit<const N: usize> {
     pub stability: Stability,
     /// Newton steps taken (`0` if the guess already met the tolerance).
     pub iterations: usize,
-    /// `‖r‖₂` at the returned orbit.
+    /// `‖r‖₂` at the returned orbit (in the states' mixed units).
     pub residual: f64,
+    /// The residual on the states' own scales, what Newton's convergence is judged by:
+    /// the RMS of `rᵢ / (atol + rtol·max(|x0ᵢ|, |xᵢ(T)|))` (see [`scaled_residual`]).
+    pub scaled_residual: f64,
 }
 
 impl<const N: usize> PeriodicOrbit<N> {
@@ -93,8 +96,8 @@ pub fn monodromy<S: OdeSystem<N>, const N: usize>(
 /// A periodic orbit of `system` by single shooting from the guess `x0` at `t0`.
 ///
 /// Newton on the shooting equations of the period condition (see the module
-/// documentation): minimum-norm least-squares steps by the SVD, halved until `‖r‖₂`
-/// decreases, until `‖r‖₂ ≤ tol · (1 + ‖x0‖₂)`. Then the monodromy's Floquet multipliers
+/// documentation): minimum-norm least-squares steps by the SVD, halved until the
+/// [`scaled_residual`] decreases, until it is `≤ tol`. Then the monodromy's Floquet multipliers
 /// (reduced to the Poincaré map for [`Period::Cyclic`]) and the [`Stability`] verdict.
 ///
 /// Errors: [`PeriodicError::InvalidInput`] for unusable options, a non-positive period or
@@ -118,8 +121,9 @@ pub fn shoot<S: OdeSystem<N>, const N: usize>(
     let mut cur = problem.eval(&z, opts)?;
     let mut iterations = 0;
     loop {
-        let res = cur.r.norm();
-        let tolerance = opts.tol * (1.0 + cur.x0.norm());
+        let weights = residual_weights(&cur, opts);
+        let res = weighted_rms(&cur.r, &weights);
+        let tolerance = opts.tol;
         if res <= tolerance {
             return problem.finish(cur, iterations, res, opts);
         }
@@ -140,7 +144,7 @@ pub fn shoot<S: OdeSystem<N>, const N: usize>(
             let trial = &z + &step * lambda;
             // An integration failure or a non-positive period counts as no decrease.
             if let Some(next) = problem.try_eval(&trial, opts)
-                && next.r.norm() < res
+                && weighted_rms(&next.r, &weights) < res
             {
                 accepted = Some((trial, next));
                 break;
@@ -159,6 +163,35 @@ pub fn shoot<S: OdeSystem<N>, const N: usize>(
             }
         }
     }
+}
+
+/// The shooting residual on the states' own scales: the RMS of `rᵢ / skᵢ` with
+/// `skᵢ = atol + rtol·max(|x0ᵢ|, |xᵢ(T)|)`, the weights of the integrator's error norm
+/// (Hairer, Nørsett & Wanner I, II.4.11) at the tolerances of `opts`. A gear train's states
+/// mix units and sizes (speeds of hundreds of rad/s, mesh deflections of microns): an
+/// unweighted norm is the speeds', and accepts a deflection that has not closed at all.
+/// `r` and `x0` are the residual and the start of one period, `x_end` its end.
+pub fn scaled_residual(r: &[f64], x0: &[f64], x_end: &[f64], opts: &ShootingOptions) -> f64 {
+    let w: Vec<f64> = x0
+        .iter()
+        .zip(x_end)
+        .map(|(a, b)| 1.0 / (opts.atol + opts.rtol * a.abs().max(b.abs())))
+        .collect();
+    weighted_rms(&DVector::from_column_slice(r), &w)
+}
+
+/// `1/skᵢ` of [`scaled_residual`] at one iterate.
+fn residual_weights<const N: usize>(e: &Eval<N>, opts: &ShootingOptions) -> Vec<f64> {
+    e.x0.iter()
+        .zip(e.x_end.iter())
+        .map(|(a, b)| 1.0 / (opts.atol + opts.rtol * a.abs().max(b.abs())))
+        .collect()
+}
+
+/// `sqrt(Σ (rᵢ wᵢ)² / n)`.
+fn weighted_rms(r: &DVector<f64>, w: &[f64]) -> f64 {
+    let n = r.len().max(1) as f64;
+    (r.iter().zip(w).map(|(a, b)| (a * b).powi(2)).sum::<f64>() / n).sqrt()
 }
 
 /// One period of the orbit sampled at `m` uniform times `t0 + jT/m`, `j = 0 … m−1`, by
@@ -306,6 +339,8 @@ struct Problem<'a, S, const N: usize> {
 /// The residual, its Jacobian and what the verdict needs, at one value of the unknowns.
 struct Eval<const N: usize> {
     x0: SVector<f64, N>,
+    /// `x(t0 + T)`.
+    x_end: SVector<f64, N>,
     period: f64,
     r: DVector<f64>,
     jac: DMatrix<f64>,
@@ -386,6 +421,7 @@ impl<'a, S: OdeSystem<N>, const N: usize> Problem<'a, S, N> {
         }
         Ok(Eval {
             x0,
+            x_end: flow.x,
             period,
             r,
             jac,
@@ -402,7 +438,7 @@ impl<'a, S: OdeSystem<N>, const N: usize> Problem<'a, S, N> {
         &self,
         e: Eval<N>,
         iterations: usize,
-        residual: f64,
+        scaled_residual: f64,
         opts: &ShootingOptions,
     ) -> Result<PeriodicOrbit<N>, PeriodicError> {
         let multipliers = match self.period {
@@ -420,7 +456,8 @@ impl<'a, S: OdeSystem<N>, const N: usize> Problem<'a, S, N> {
             stability: stability(&multipliers, opts.stability_tol),
             multipliers,
             iterations,
-            residual,
+            residual: e.r.norm(),
+            scaled_residual,
         })
     }
 }

@@ -205,12 +205,9 @@ pub fn law_sym(law: &crate::model::UserLaw, d: &Sym) -> Sym {
     let (code, text) = match &law.var {
         Some(var) => (
             quote!({ let #var: D = #dc; #body }),
-            expr::text_substituted(&law.body, &var.to_string(), &format!("({text_d})")),
+            expr::text_substituted(&law.body, &var.to_string(), &text_d),
         ),
-        None => (
-            body,
-            expr::text(&quote::ToTokens::to_token_stream(&law.body)),
-        ),
+        None => (body, expr::expr_text(&law.body)),
     };
     Sym::Raw(text, code)
 }
@@ -366,11 +363,6 @@ fn element_force(train: &Train, v: &Variant, i: usize, code: &mut TokenStream) -
             let #fid: D = { let #var: D = #rid; #body };
         });
         let rt = rname.text();
-        let rt = if rt.chars().all(|c| c.is_alphanumeric() || c == '_') {
-            rt
-        } else {
-            format!("({rt})")
-        };
         Sym::Raw(
             expr::text_substituted(&law.body, &var.to_string(), &rt),
             TokenStream::new(),

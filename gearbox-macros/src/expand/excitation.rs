@@ -46,7 +46,7 @@ pub fn excitation_lets(
                 let text = expr::text_substituted(&l.body, &var, &phi_text);
                 (
                     quote!(let (#a, #b): (D, D) = #pc;),
-                    Sym::Raw(format!("({text})"), quote!(#a)),
+                    Sym::Raw(text.clone(), quote!(#a)),
                     Sym::Raw(format!("d/d{phi_text}({text})"), quote!(#b)),
                 )
             }

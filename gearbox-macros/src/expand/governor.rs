@@ -61,7 +61,7 @@ fn signal(train: &Train, law: &UserLaw) -> TokenStream {
 }
 
 fn law_text(law: &UserLaw) -> String {
-    expr::text(&quote::ToTokens::to_token_stream(&law.body))
+    expr::expr_text(&law.body)
 }
 
 /// The `let`s of every governor (after the forces, before the generalized forces).
@@ -150,19 +150,19 @@ pub fn rate(train: &Train, v: &Variant, s: State) -> Sym {
         State::Integral(g) => {
             let gov = &train.governors[g];
             let back = match gov.tracking {
-                Some(tt) => format!("/{}", train.value_sym(tt).text()),
+                Some(tt) => format!("/{}", train.value_sym(tt).text_in(2)),
                 None => format!(
-                    "·{}/{}",
-                    train.value_sym(gov.ki).text(),
-                    train.value_sym(gov.kp).text()
+                    "*{}/{}",
+                    train.value_sym(gov.ki).text_in(2),
+                    train.value_sym(gov.kp).text_in(2)
                 ),
             };
             let n = &gov.name;
             Sym::name(
                 format!("__gov_di{g}"),
                 format!(
-                    "{}·e_{n} + (tau_{n} - c_{n}){back}",
-                    train.value_sym(gov.ki).text()
+                    "{}*e_{n} + (tau_{n} - c_{n}){back}",
+                    train.value_sym(gov.ki).text_in(1)
                 ),
             )
         }
@@ -170,10 +170,10 @@ pub fn rate(train: &Train, v: &Variant, s: State) -> Sym {
             let gov = &train.governors[g];
             let tf = gov
                 .derivative
-                .map(|(_, tf)| train.value_sym(tf).text())
+                .map(|(_, tf)| train.value_sym(tf).text_in(2))
                 .unwrap_or_default();
             let w = body_speed(train, v, gov.sensor).text();
-            let y = state_of(v, s).map(|y| y.text()).unwrap_or_default();
+            let y = state_of(v, s).map(|y| y.text_in(1)).unwrap_or_default();
             Sym::name(format!("__gov_d{g}"), format!("({w} - {y})/{tf}"))
         }
         _ => Sym::zero(),
@@ -211,28 +211,28 @@ pub fn definitions(train: &Train, v: &Variant) -> Vec<String> {
     let mut defs = Vec::new();
     for (g, gov) in train.governors.iter().enumerate() {
         let n = &gov.name;
-        let w = body_speed(train, v, gov.sensor).text();
+        let w = body_speed(train, v, gov.sensor).text_in(1);
         let i = state_of(v, State::Integral(g))
             .map(|s| s.text())
             .unwrap_or_default();
         let droop = gov
             .droop
-            .map(|d| format!(" - {}·{i}", train.value_sym(d).text()))
+            .map(|d| format!(" - {}*{i}", train.value_sym(d).text_in(1)))
             .unwrap_or_default();
         defs.push(format!(
             "e_{n} = {} - {w}{droop}   (speed error of governor {n}, measuring speed({}))",
             law_text(&gov.reference),
             train.body_name(gov.sensor)
         ));
-        let kp = train.value_sym(gov.kp).text();
+        let kp = train.value_sym(gov.kp).text_in(1);
         match (gov.derivative, state_of(v, State::Filter(g))) {
             (Some((kd, tf)), Some(y)) => defs.push(format!(
-                "c_{n} = {kp}·e_{n} + {i} - {}·({w} - {})/{}   (command)",
-                train.value_sym(kd).text(),
-                y.text(),
-                train.value_sym(tf).text()
+                "c_{n} = {kp}*e_{n} + {i} - {}*({w} - {})/{}   (command)",
+                train.value_sym(kd).text_in(1),
+                y.text_in(1),
+                train.value_sym(tf).text_in(2)
             )),
-            _ => defs.push(format!("c_{n} = {kp}·e_{n} + {i}   (command)")),
+            _ => defs.push(format!("c_{n} = {kp}*e_{n} + {i}   (command)")),
         }
         let text =
             |x: Option<usize>, inf: &str| x.map_or(inf.to_string(), |x| train.value_sym(x).text());
@@ -248,7 +248,11 @@ pub fn definitions(train: &Train, v: &Variant) -> Vec<String> {
         let avail = gov
             .availability
             .as_ref()
-            .map(|a| format!("({})·", law_text(a)))
+            .map(|a| {
+                let t = law_text(a);
+                let t = expr::print::at_least(t.clone(), expr::print::text_precedence(&t), 1);
+                format!("{t}*")
+            })
             .unwrap_or_default();
         defs.push(format!(
             "tau_{n} = {avail}{limited}   (torque of governor {n} on {})",

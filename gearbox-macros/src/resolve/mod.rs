@@ -285,7 +285,7 @@ pub(crate) fn derived_value(
             })
         })
         .collect();
-    let text = expr::text(&e.to_token_stream());
+    let text = expr::expr_text(e);
     train.values.push(Value {
         code,
         text,

@@ -264,7 +264,7 @@ pub(in crate::resolve) fn planetary(
                     Some(format!("cos_alpha_{name}")),
                 );
                 train.values[ca].text =
-                    format!("cos({})", expr::text(&quote::ToTokens::to_token_stream(&a)));
+                    format!("cos({})", expr::expr_text(&a));
                 let ca = train.value_sym(ca);
                 let mut elements = Vec::new();
                 for (k, &p) in planets.iter().enumerate() {

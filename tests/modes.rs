@@ -594,3 +594,16 @@ fn a_hand_derivation_of_the_locked_launch_verifies_in_the_stuck_mode() {
     };
     assert!(verify_rhs(&launch::Open, hand, &bad).is_err());
 }
+
+#[test]
+fn equations_in_the_stuck_mode_show_the_constraint() {
+    let out = crate::common::cli::succeeds(&["equations", "launch", "--mode", "clutch=stuck"]);
+    assert!(out.contains("in the mode clutch stuck"), "{out}");
+    assert!(out.contains("constraint q1 - q2 = 0"), "{out}");
+    let natural = crate::common::cli::succeeds(&["equations", "launch"]);
+    assert!(natural.contains("switching torques are not in the lines above"));
+    assert!(natural.contains("torque(clutch) along slip q1 - q2  (acts on q1: -1, q2: +1)"));
+    let j = json(&["equations", "launch", "--mode", "clutch=forward", "--json"]);
+    assert_eq!(j["mode"]["clutch"], "forward");
+    assert_eq!(j["switching"][0]["slip"], "q1 - q2");
+}

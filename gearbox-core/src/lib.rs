@@ -182,6 +182,7 @@ pub use error::AnalysisError;
 pub use hybrid::switching::{describe_mode, natural_mode};
 pub use linalg::eigenvalues::eigenvalues;
 pub use model::stuck_constraints::{ModeStructure, mode_structure, structure_in_mode};
+pub use model::switching_terms::{SwitchingTerm, switching_terms};
 pub use operating_point::{
     ModeRequest, OperatingPointKind, OperatingPointOptions, SteadyAcceleration, TimeRun,
     check_mode_holds, equilibrium_point, mode_map, operating_point as find_operating_point,

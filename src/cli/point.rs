@@ -277,7 +277,17 @@ pub fn point_text<M: Model<N>, const N: usize>(
             op.t.unwrap_or(f64::NAN)
         ),
         OperatingPointKind::Accelerating => {
-            format!("the steady acceleration at {inputs}")
+            let rate = op
+                .acceleration
+                .as_ref()
+                .and_then(|a| {
+                    M::STATE_UNITS
+                        .iter()
+                        .position(|u| *u == "rad/s")
+                        .map(|i| format!(", {} rising at {:.6e} rad/s²", M::STATES[i], a[i]))
+                })
+                .unwrap_or_default();
+            format!("the steady acceleration at {inputs}{rate}")
         }
     };
     if M::SWITCHES.is_empty() {

@@ -5,9 +5,9 @@ use super::{Equilibrium, EquilibriumOptions, newton};
 use crate::error::AnalysisError;
 use crate::hybrid::complementarity::{ModeOptions, decide};
 use crate::hybrid::switching::natural_mode;
-use crate::model::stuck_constraints::stuck_rows;
 use crate::model::derivatives::jacobian_x_in;
 use crate::model::params::ParamSet;
+use crate::model::stuck_constraints::stuck_rows;
 use crate::model::{Model, SwitchMode};
 
 /// The equilibrium of `model` in `mode` at constant inputs: damped Newton on the mode's

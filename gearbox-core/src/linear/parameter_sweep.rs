@@ -12,11 +12,11 @@ use nalgebra::SVector;
 use crate::error::AnalysisError;
 use crate::linear::linearize::{default_output, linearize};
 use crate::linear::linearize_mode::linearize_mode;
-use crate::model::stuck_constraints::structure_in_mode;
-use crate::operating_point::{ModeRequest, equilibrium_point, mode_map};
 use crate::linear::modal::{DampedMode, Normalization, damped_modes, undamped_modes};
 use crate::model::Model;
 use crate::model::params::{ParamError, ParamSet};
+use crate::model::stuck_constraints::structure_in_mode;
+use crate::operating_point::{ModeRequest, equilibrium_point, mode_map};
 
 /// One value of the sweep.
 #[cfg_attr(feature = "serde", derive(serde::Serialize))]
@@ -102,7 +102,15 @@ pub fn parameter_sweep<M: Model<N>, const N: usize>(
     u: &[f64],
     on_point: impl FnMut(usize),
 ) -> Result<Vec<SweepPoint<N>>, SweepError> {
-    parameter_sweep_in(model, base, param, values, u, &ModeRequest::none(), on_point)
+    parameter_sweep_in(
+        model,
+        base,
+        param,
+        values,
+        u,
+        &ModeRequest::none(),
+        on_point,
+    )
 }
 
 /// [`parameter_sweep`] in the mode `mode` fixes: at each point the equilibrium is the one
@@ -161,8 +169,11 @@ pub fn parameter_sweep_in<M: Model<N>, const N: usize>(
                     .map_err(failed)?
             }
         };
-        let modal = undamped_modes(&structure_in_mode(model, &pv, u, &sw), Normalization::MaxAbs)
-            .map_err(failed)?;
+        let modal = undamped_modes(
+            &structure_in_mode(model, &pv, u, &sw),
+            Normalization::MaxAbs,
+        )
+        .map_err(failed)?;
         guess = Some(eq.x);
         points.push(SweepPoint {
             value,

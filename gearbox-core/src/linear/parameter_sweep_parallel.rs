@@ -16,9 +16,9 @@
 use std::sync::atomic::{AtomicUsize, Ordering};
 
 use super::parameter_sweep::{SweepError, SweepPoint, parameter_sweep_in};
-use crate::operating_point::ModeRequest;
 use crate::model::Model;
 use crate::model::params::{ParamError, ParamSet};
+use crate::operating_point::ModeRequest;
 use crate::parallel::map_chunks;
 
 /// Sweep `param` of `base` over `values` at the constant inputs `u` on `threads` threads

@@ -4,6 +4,7 @@
 //!   [`Power`] balance;
 //! * [`switches`]: switching elements, their [`Phase`]s and the [`SwitchMode`] of a variant;
 //! * [`structure`]: the mass matrix and linear springs for modal analysis;
+//! * [`switching_terms`]: where the switching elements' torques act, in words;
 //! * [`stuck_constraints`]: the constraints of a mode's stuck elements and the structure of
 //!   the mode;
 //! * [`info`]: readable equations and the listings of trains and variants;
@@ -23,6 +24,7 @@ pub mod params;
 pub mod sparse_jacobian;
 pub mod structure;
 pub mod stuck_constraints;
+pub mod switching_terms;
 pub mod switches;
 pub mod toothed;
 pub mod variant;

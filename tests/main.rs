@@ -18,6 +18,7 @@ mod events;
 mod figures;
 mod governor;
 mod jacobians;
+mod law_math;
 mod mesh_excitation;
 mod modes;
 mod montecarlo;

@@ -78,6 +78,20 @@ pub enum AnalysisError {
         context: &'static str,
     },
 
+    /// Equations whose value or Jacobian entry is NaN or infinite at a point the iteration
+    /// reached: a law that overflows, divides by zero or leaves its domain. The message names
+    /// the rows (by state name where the model is known) and the declared laws that are not
+    /// finite there.
+    #[error("not finite: {reason}")]
+    NotFiniteEquations {
+        /// The rows, their values and the laws, with the numbers.
+        reason: String,
+        /// The rows (state indices) whose `f` or Jacobian entries are not finite.
+        rows: Vec<usize>,
+        /// The point.
+        x: Vec<f64>,
+    },
+
     /// Matrices or vectors whose sizes do not fit together.
     #[error("dimension mismatch in {context}: {what} is {got}, expected {expected}")]
     Dimension {

@@ -137,9 +137,9 @@ pub use model::initial::{InitialError, initial_state, initial_state_from};
 pub use model::params::{ParamError, ParamInfo, ParamKind, ParamSet};
 pub use model::sparse_jacobian::{JacobianPlan, sparse_jacobian, sparse_jacobian_in};
 pub use model::{
-    Equations, MAX_SWITCHES, Model, Phase, Power, Spring, Structure, SwitchInfo, SwitchKind,
-    SwitchMode, SwitchValues, ToothedKind, ToothedMesh, TrainInfo, VariantInfo, VariantVisitor,
-    mesh_frequencies,
+    Equations, LawValue, MAX_SWITCHES, Model, Phase, Power, Spring, Structure, SwitchInfo,
+    SwitchKind, SwitchMode, SwitchValues, ToothedKind, ToothedMesh, TrainInfo, VariantInfo,
+    VariantVisitor, mesh_frequencies,
 };
 
 // --- solvers ---
@@ -272,8 +272,8 @@ pub mod __private {
         ParamError, ParamInfo, ParamKind, ParamSet, check_expression, check_param,
     };
     pub use crate::model::{
-        Equations, Model, Phase, Power, Spring, Structure, SwitchInfo, SwitchKind, SwitchMode,
-        SwitchValues, ToothedKind, ToothedMesh, TrainInfo, VariantInfo, VariantVisitor,
+        Equations, LawValue, Model, Phase, Power, Spring, Structure, SwitchInfo, SwitchKind,
+        SwitchMode, SwitchValues, ToothedKind, ToothedMesh, TrainInfo, VariantInfo, VariantVisitor,
     };
     pub use core::{
         clone::Clone, default::Default, fmt::Debug, marker::Copy, option::Option, result::Result,

@@ -83,9 +83,51 @@ pub fn idents(expr: &Expr) -> Vec<String> {
     c.0
 }
 
+/// The module path the generated code imports the law functions under
+/// (`gearbox_core::law_math`, see [`law_functions_import`]).
+pub const LAW_MODULE: &str = "__gearbox_law";
+
+/// The functions of `gearbox_core::law_math` a law calls as methods, with their argument
+/// counts: `w.tanh()` becomes `tanh(w)`, `a.min(b)` `min(a, b)`, `y.atan2(x)` `atan2(y, x)`.
+/// Finite with exact derivatives on f64 and every dual number where num-dual's own methods
+/// are not (its `tanh` is `sinh/cosh`, NaN beyond |x| ≈ 356).
+pub const LAW_FUNCTIONS: &[(&str, usize)] = &[
+    ("abs", 0),
+    ("signum", 0),
+    ("sqrt", 0),
+    ("cbrt", 0),
+    ("exp", 0),
+    ("ln", 0),
+    ("recip", 0),
+    ("sin", 0),
+    ("cos", 0),
+    ("tan", 0),
+    ("atan", 0),
+    ("sinh", 0),
+    ("cosh", 0),
+    ("tanh", 0),
+    ("powi", 1),
+    ("powf", 1),
+    ("min", 1),
+    ("max", 1),
+    ("atan2", 1),
+];
+
+/// The `use` the train's module starts with, so that rewritten calls resolve.
+pub fn law_functions_import(krate: &TokenStream) -> TokenStream {
+    let m = proc_macro2::Ident::new(LAW_MODULE, Span::call_site());
+    quote::quote! {
+        #[allow(unused_imports)]
+        use #krate::__private::law as #m;
+    }
+}
+
 /// The expression rewritten so that it computes in `D`: numeric literals in value position
-/// become `D::from(lit)` (arguments of method calls such as `powi(3)` stay as written).
-/// The result carries the user's spans, so a type error lands on the user's expression.
+/// become `D::from(lit)`; the method calls of [`LAW_FUNCTIONS`] become calls of the safe law
+/// functions (`w.tanh()` → `tanh(w)`; `powi`'s exponent stays as written, `powf`'s is an
+/// f64 when it is a number and a `D` otherwise); other method calls keep their arguments
+/// as written. The result carries the user's spans, so a type error lands on the user's
+/// expression.
 pub fn generic(expr: &Expr) -> TokenStream {
     struct Rewrite;
     impl VisitMut for Rewrite {
@@ -102,11 +144,45 @@ pub fn generic(expr: &Expr) -> TokenStream {
                         });
                     }
                 }
-                Expr::MethodCall(m) => self.visit_expr_mut(&mut m.receiver),
+                Expr::MethodCall(m) => {
+                    self.visit_expr_mut(&mut m.receiver);
+                    if let Some(call) = law_call(m, self) {
+                        *e = Expr::Verbatim(call);
+                    }
+                }
                 Expr::Cast(_) | Expr::Index(_) | Expr::Range(_) | Expr::Macro(_) => {}
                 _ => syn::visit_mut::visit_expr_mut(self, e),
             }
         }
+    }
+    /// `recv.f(args)` as a call of the law function `f`, the receiver already rewritten.
+    fn law_call(m: &mut syn::ExprMethodCall, rw: &mut Rewrite) -> Option<TokenStream> {
+        let name = m.method.to_string();
+        if m.turbofish.is_some() || !LAW_FUNCTIONS.contains(&(name.as_str(), m.args.len())) {
+            return None;
+        }
+        let span = m.method.span();
+        let module = proc_macro2::Ident::new(LAW_MODULE, span);
+        let recv = &m.receiver;
+        let f = &m.method;
+        Some(match (name.as_str(), m.args.first_mut()) {
+            (_, None) => quote_spanned! {span=> #module::#f(#recv) },
+            ("powi", Some(n)) => quote_spanned! {span=> #module::powi(#recv, #n) },
+            ("powf", Some(a)) => match number(a) {
+                Some(v) => {
+                    let lit = proc_macro2::Literal::f64_suffixed(v);
+                    quote_spanned! {span=> #module::powf(#recv, #lit) }
+                }
+                None => {
+                    rw.visit_expr_mut(a);
+                    quote_spanned! {span=> #module::powd(#recv, #a) }
+                }
+            },
+            (_, Some(b)) => {
+                rw.visit_expr_mut(b);
+                quote_spanned! {span=> #module::#f(#recv, #b) }
+            }
+        })
     }
     let mut e = expr.clone();
     Rewrite.visit_expr_mut(&mut e);
@@ -166,6 +242,13 @@ pub fn eval(expr: &Expr, lookup: &dyn Fn(&str) -> Option<f64>) -> Option<f64> {
                 ("exp", 0) => Some(x.exp()),
                 ("ln", 0) => Some(x.ln()),
                 ("abs", 0) => Some(x.abs()),
+                ("cbrt", 0) => Some(x.cbrt()),
+                ("atan", 0) => Some(x.atan()),
+                ("sinh", 0) => Some(x.sinh()),
+                ("cosh", 0) => Some(x.cosh()),
+                ("tanh", 0) => Some(x.tanh()),
+                // As the law function: 0 at ±0 (f64's own gives −1 at −0).
+                ("signum", 0) => Some(if x == 0.0 { 0.0 } else { x.signum() }),
                 ("powi", 1) => Some(x.powi(arg(0)? as i32)),
                 ("powf", 1) => Some(x.powf(arg(0)?)),
                 ("recip", 0) => Some(1.0 / x),
@@ -271,8 +354,27 @@ mod tests {
             _ => None,
         });
         assert_eq!(v, Some(2.0 + 0.25));
-        let e: Expr = syn::parse_str("a.tanh()").unwrap();
+        let e: Expr = syn::parse_str("a.erf()").unwrap();
         assert_eq!(eval(&e, &|_| Some(1.0)), None);
+    }
+
+    #[test]
+    fn law_methods_become_safe_functions() {
+        let e: Expr =
+            syn::parse_str("c * w.tanh() + d.powf(1.5) + a.min(b).powi(2) + x.exp_m1()").unwrap();
+        let t = generic(&e).to_string().replace(' ', "");
+        assert!(t.contains("__gearbox_law::tanh(w)"), "{t}");
+        assert!(t.contains("__gearbox_law::powf(d,1.5f64)"), "{t}");
+        assert!(
+            t.contains("__gearbox_law::powi(__gearbox_law::min(a,b),2)"),
+            "{t}"
+        );
+        // Not a law function: num-dual's method, as written.
+        assert!(t.contains("x.exp_m1()"), "{t}");
+        // An exponent that is not a number is a value of D.
+        let e: Expr = syn::parse_str("d.powf(n - 1.0)").unwrap();
+        let t = generic(&e).to_string().replace(' ', "");
+        assert!(t.contains("__gearbox_law::powd(d,n-<Das"), "{t}");
     }
 
     #[test]

@@ -9,6 +9,7 @@
 
 pub mod in_mode;
 pub mod newton;
+pub mod not_finite;
 
 pub use in_mode::{consistent_equilibrium, equilibrium_in_mode};
 pub use newton::newton;
@@ -82,7 +83,8 @@ pub struct Equilibrium<const N: usize> {
 /// equilibrium exists), [`AnalysisError::Param`] if `params` fail validation,
 /// [`AnalysisError::NonFinite`] for a NaN/∞ input or initial guess,
 /// [`AnalysisError::Dimension`] if `u` does not have one value per declared input, and the
-/// Newton failures of [`newton`](fn@newton).
+/// Newton failures of [`newton`](fn@newton); a [`AnalysisError::NotFiniteEquations`] names
+/// the rows by state and the declared laws that are NaN or ∞ at the point.
 pub fn equilibrium<M: Model<N>, const N: usize>(
     model: &M,
     params: &M::Params,
@@ -135,7 +137,7 @@ pub fn equilibrium<M: Model<N>, const N: usize>(
             return Ok(eq);
         }
     }
-    Err(first)
+    Err(not_finite::named(model, &p, u, first))
 }
 
 #[cfg(test)]

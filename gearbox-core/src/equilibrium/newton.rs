@@ -18,7 +18,8 @@
 //! found no decrease in `max_halvings` halvings, which is what happens when `f` has no root
 //! nearby), [`AnalysisError::Singular`] (the Jacobian is singular to working precision at an
 //! iterate: try another initial guess, or the model has no isolated equilibrium, e.g. a free
-//! inertia driven by a constant torque).
+//! inertia driven by a constant torque), [`AnalysisError::NotFiniteEquations`] (`f` or its
+//! Jacobian has NaN or ∞ entries at an iterate: the rows are named).
 
 use nalgebra::{SMatrix, SVector};
 
@@ -52,9 +53,9 @@ where
     }
     let mut x = opts.x0;
     let (mut f, mut jac) = fj(&x);
-    check_finite(f.as_slice(), "f(x0)", CTX)?;
     let mut iterations = 0;
     loop {
+        super::not_finite::check(&x, &f, &jac)?;
         let res = f.amax();
         if res <= opts.ftol {
             return Ok(Equilibrium {

@@ -148,6 +148,14 @@ pub trait Model<const N: usize>: Copy + Default + core::fmt::Debug + Send + Sync
         let _ = (p, x, u, mode, out);
     }
 
+    /// Every declared friction and spring law evaluated alone at the state: its argument,
+    /// value and slope (to name the law behind a NaN or ∞ in `f` or its Jacobian). Empty for
+    /// a model written by hand.
+    fn laws(&self, p: &[f64], x: &[f64; N], u: &[f64]) -> Vec<super::laws::LawValue> {
+        let _ = (p, x, u);
+        Vec::new()
+    }
+
     /// Index of the named output, if declared.
     fn output_index(&self, name: &str) -> Option<usize> {
         Self::OUTPUTS.iter().position(|o| *o == name)

@@ -11,6 +11,7 @@ mod code;
 mod energy;
 mod excitation;
 mod governor;
+mod laws;
 mod sparsity;
 mod switching;
 mod text;
@@ -140,6 +141,7 @@ pub fn train(train: &Train, variants: &[Variant]) -> TokenStream {
         train.doc.clone()
     };
     let params = params(train);
+    let law_import = crate::expr::law_functions_import(krate);
     let types = variants.iter().map(|v| variant::variant(train, v));
     let info = variants.iter().map(|v| {
         let vname = &v.name;
@@ -167,6 +169,7 @@ pub fn train(train: &Train, variants: &[Variant]) -> TokenStream {
     quote! {
         #[doc = #doc]
         #vis mod #name {
+            #law_import
             #params
             #(#types)*
 

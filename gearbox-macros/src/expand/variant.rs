@@ -369,6 +369,7 @@ pub fn variant(train: &Train, v: &Variant) -> TokenStream {
     };
     let structure = structure(train, v);
     let quantities = quantities(train, v);
+    let laws = super::laws::laws_fn(train, v, &pre);
     let meshes = if train.toothed.is_empty() {
         TokenStream::new()
     } else {
@@ -463,6 +464,8 @@ pub fn variant(train: &Train, v: &Variant) -> TokenStream {
             }
 
             #meshes
+
+            #laws
 
             fn structure(&self, p: &[f64]) -> #krate::__private::Structure {
                 type D = f64;

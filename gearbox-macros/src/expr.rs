@@ -242,13 +242,6 @@ pub fn eval(expr: &Expr, lookup: &dyn Fn(&str) -> Option<f64>) -> Option<f64> {
                 ("exp", 0) => Some(x.exp()),
                 ("ln", 0) => Some(x.ln()),
                 ("abs", 0) => Some(x.abs()),
-                ("cbrt", 0) => Some(x.cbrt()),
-                ("atan", 0) => Some(x.atan()),
-                ("sinh", 0) => Some(x.sinh()),
-                ("cosh", 0) => Some(x.cosh()),
-                ("tanh", 0) => Some(x.tanh()),
-                // As the law function: 0 at ±0 (f64's own gives −1 at −0).
-                ("signum", 0) => Some(if x == 0.0 { 0.0 } else { x.signum() }),
                 ("powi", 1) => Some(x.powi(arg(0)? as i32)),
                 ("powf", 1) => Some(x.powf(arg(0)?)),
                 ("recip", 0) => Some(1.0 / x),
@@ -354,7 +347,7 @@ mod tests {
             _ => None,
         });
         assert_eq!(v, Some(2.0 + 0.25));
-        let e: Expr = syn::parse_str("a.erf()").unwrap();
+        let e: Expr = syn::parse_str("a.tanh()").unwrap();
         assert_eq!(eval(&e, &|_| Some(1.0)), None);
     }
 

@@ -14,21 +14,28 @@
 //!   gives the rotor droop (minimum speed and when), the recovery time (from the start of
 //!   the failure until the rotor speed stays within 10 % of the droop of its final value),
 //!   the interconnect's peak torque and the freewheels' events.
-//! * **Modes.** Undamped modes of the structure (rigid and compliant variants), damped ones
-//!   from the linearisation at the trim.
+//! * **Modes.** At the powered trim, in its consistent mode (both freewheels engaged: each
+//!   engine joins its gearbox input as one constraint block, as a rigid mesh joins its
+//!   gears): the undamped modes of the structure in that mode (rigid and compliant
+//!   variants) and the damped ones (`Im λ/2π`, ζ) of the linearisation there. Another mode
+//!   is given by name (`Setup::mode`, e.g. `fw_l=backward`, `fw_r=backward` for the engines
+//!   detached): the undamped modes of the structure in it, listed beside the trim's.
 //! * **Campbell.** The compliant variant trimmed at rotor speeds over the range (the torque
-//!   coefficients held at hover, the reference set for each speed), its damped
-//!   frequencies, the undamped ones, and the shaft and mesh orders per revolution of the
-//!   left rotor (`gearbox_core::campbell`'s orders and crossings).
+//!   coefficients held at hover, the reference set for each speed), each trim in its
+//!   consistent mode: its damped frequencies, the undamped ones of the structure in the
+//!   trims' mode, and the shaft and mesh orders per revolution of the left rotor
+//!   (`gearbox_core::campbell`'s orders and crossings).
 
 use nalgebra::SVector;
 use serde::Serialize;
 
-use gearbox_core::campbell::{crossings, damped_crossings, orders};
+use std::collections::BTreeMap;
+
+use gearbox_core::campbell::{crossings, damped_crossings, elastic_hz, orders_in_mode};
 use gearbox_core::{
-    Campbell, CampbellPoint, EquilibriumOptions, Method, Model, Normalization, OperatingPoint,
-    ParamSet, Signal, SimOptions, SwitchMode, consistent_equilibrium, eigenvalues, linearize_mode,
-    simulate, undamped_modes,
+    Campbell, CampbellPoint, EquilibriumOptions, Method, ModeRequest, Model, OperatingPoint,
+    ParamSet, Signal, SimOptions, SwitchMode, consistent_equilibrium, describe_mode, eigenvalues,
+    linearize_mode, mode_map, simulate, structure_in_mode,
 };
 use gearbox_models::tiltrotor_drive::{Compliant, Params, Rigid};
 
@@ -56,6 +63,10 @@ pub struct Setup {
     pub campbell_range: (f64, f64),
     /// Operating points of the Campbell diagram.
     pub campbell_points: usize,
+    /// Phases `ELEMENT=PHASE` of a further mode whose undamped modes are listed beside the
+    /// trim's (e.g. `fw_l=backward`, `fw_r=backward`: the engines detached); the elements
+    /// not named keep the trim's phase. Default: none (only the trim's mode).
+    pub mode: Vec<String>,
 }
 
 impl Default for Setup {
@@ -70,6 +81,7 @@ impl Default for Setup {
             t_end: 30.0,
             campbell_range: (300.0, 450.0),
             campbell_points: 16,
+            mode: Vec::new(),
         }
     }
 }
@@ -80,6 +92,9 @@ pub enum DriveError {
     /// A parameter is invalid.
     #[error(transparent)]
     Param(#[from] gearbox_core::ParamError),
+    /// A requested mode names no element or phase of the model.
+    #[error("--mode: {0}")]
+    Mode(String),
     /// A step of the analysis failed.
     #[error("{what}: {why}")]
     Failed {
@@ -434,12 +449,15 @@ pub fn engine_out<M: Model<N>, const N: usize>(
     })
 }
 
-/// A damped mode of the linearisation.
+/// A damped mode of the linearisation: a pole `λ`.
 #[derive(Clone, Debug, Serialize)]
 pub struct DampedMode {
-    /// Natural frequency (Hz).
+    /// Damped natural frequency `Im λ/2π` (Hz), the frequency the Campbell diagram plots
+    /// (0 for a real pole).
     pub hz: f64,
-    /// Damping ratio.
+    /// Undamped natural frequency of the pole `|λ|/2π` (Hz).
+    pub natural_hz: f64,
+    /// Damping ratio `−Re λ/|λ|`.
     pub zeta: f64,
     /// The pole's real and imaginary parts.
     pub re: f64,
@@ -447,16 +465,20 @@ pub struct DampedMode {
     pub im: f64,
 }
 
-/// The poles of the linearisation at a trim, in the freewheels' stuck mode (reduced to the
-/// mode's minimal states: a stuck element's slip is no state).
+/// The inputs at a trim: the torque coefficients, both engines available.
+fn trim_inputs(t: &Trim) -> [f64; 4] {
+    [t.cq[0], t.cq[1], 1.0, 1.0]
+}
+
+/// The poles of the linearisation at a trim, in its mode (the freewheels engaged), reduced
+/// to the mode's minimal states: a stuck element's slip is no state.
 fn trim_poles<M: Model<N, Params = Params>, const N: usize>(
     m: &M,
     p: &Params,
     t: &Trim,
 ) -> Result<Vec<nalgebra::Complex<f64>>, DriveError> {
     let x = SVector::<f64, N>::from_iterator(t.x.iter().copied());
-    let u = [t.cq[0], t.cq[1], 1.0, 1.0];
-    let lin = linearize_mode(m, p, &x, &u, "rotor_speed_l", &t.mode)
+    let lin = linearize_mode(m, p, &x, &trim_inputs(t), "rotor_speed_l", &t.mode)
         .map_err(|e| failed("linearisation")(e.to_string()))?;
     eigenvalues(&lin.ss.a, "A", "modes").map_err(|e| failed("poles")(e.to_string()))
 }
@@ -468,40 +490,37 @@ pub struct Modes {
     pub variant: &'static str,
     /// Number of states.
     pub states: usize,
-    /// Undamped natural frequencies of the elastic modes (Hz).
+    /// The mode of the switching elements the modes are taken in, `{ELEMENT: PHASE}`.
+    pub mode: BTreeMap<String, String>,
+    /// The same in words (`fw_l stuck, fw_r stuck`).
+    pub mode_text: String,
+    /// Undamped natural frequencies of the elastic modes of the structure in the mode (Hz).
     pub undamped_hz: Vec<f64>,
     /// Poles of the linearisation at the trim, oscillatory ones once (Im > 0), and real
-    /// ones.
+    /// ones; empty for a mode the trim is not in (its undamped modes only).
     pub damped: Vec<DampedMode>,
 }
 
-/// The undamped elastic frequencies (Hz) of `m`'s structure, ascending.
-fn elastic_hz<M: Model<N>, const N: usize>(m: &M, pv: &[f64]) -> Result<Vec<f64>, DriveError> {
-    let und = undamped_modes(&m.structure(pv), Normalization::MaxAbs)
-        .map_err(|e| failed("undamped modes")(e.to_string()))?;
-    let mut hz: Vec<f64> = und
-        .modes
-        .iter()
-        .filter(|m| !m.rigid)
-        .map(|m| m.hz)
-        .collect();
-    hz.sort_by(f64::total_cmp);
-    Ok(hz)
+/// The undamped elastic frequencies (Hz) of `m`'s structure in `mode` at the inputs `u`,
+/// ascending.
+fn elastic_hz_in<M: Model<N>, const N: usize>(
+    m: &M,
+    pv: &[f64],
+    u: &[f64],
+    mode: &SwitchMode,
+) -> Result<Vec<f64>, DriveError> {
+    elastic_hz(&structure_in_mode(m, pv, u, mode))
+        .map_err(|e| failed("undamped modes")(e.to_string()))
 }
 
-fn modes_of<M: Model<N, Params = Params>, const N: usize>(
-    m: &M,
-    p: &Params,
-    t: &Trim,
-) -> Result<Modes, DriveError> {
-    let pv = p.values();
-    let undamped_hz = elastic_hz(m, &pv)?;
-    let poles = trim_poles(m, p, t)?;
+/// The damped modes of poles, by ascending `Im λ` (real poles at 0).
+fn damped_modes(poles: &[nalgebra::Complex<f64>]) -> Vec<DampedMode> {
     let mut damped: Vec<DampedMode> = poles
         .iter()
         .filter(|z| z.im >= 0.0)
         .map(|z| DampedMode {
-            hz: z.norm() / std::f64::consts::TAU,
+            hz: z.im / std::f64::consts::TAU,
+            natural_hz: z.norm() / std::f64::consts::TAU,
             zeta: if z.norm() > 0.0 {
                 -z.re / z.norm()
             } else {
@@ -511,52 +530,105 @@ fn modes_of<M: Model<N, Params = Params>, const N: usize>(
             im: z.im,
         })
         .collect();
-    damped.sort_by(|a, b| a.hz.total_cmp(&b.hz));
+    damped.sort_by(|a, b| a.hz.total_cmp(&b.hz).then(a.re.total_cmp(&b.re)));
+    damped
+}
+
+/// The modes of `m` at its trim `t`: in the trim's mode, or (`other`) the undamped modes of
+/// the structure in the mode `other` makes of it.
+fn modes_of<M: Model<N, Params = Params>, const N: usize>(
+    m: &M,
+    p: &Params,
+    t: &Trim,
+    other: Option<&ModeRequest>,
+) -> Result<Modes, DriveError> {
+    let pv = p.values();
+    let u = trim_inputs(t);
+    let mode = other.map_or(t.mode, |r| r.apply(&t.mode));
+    let undamped_hz = elastic_hz_in(m, &pv, &u, &mode)?;
+    let damped = match other {
+        None => damped_modes(&trim_poles(m, p, t)?),
+        Some(_) => Vec::new(),
+    };
     Ok(Modes {
         variant: M::VARIANT,
         states: N,
+        mode: mode_map::<M, N>(&mode),
+        mode_text: describe_mode::<M, N>(&mode),
         undamped_hz,
         damped,
     })
 }
 
-/// The Campbell diagram of the compliant variant against the left rotor's speed.
+/// The Campbell diagram of the compliant variant against the left rotor's speed: each
+/// speed trimmed in its consistent mode; the undamped frequencies and the orders are those
+/// of the structure in the first trim's mode (both freewheels engaged), and a speed whose
+/// trim is in another mode is listed as failed, so that no figure mixes two.
 pub fn campbell_diagram(p: &Params, cq: f64, s: &Setup) -> Result<Campbell, DriveError> {
-    let m = Compliant;
+    campbell_of(&Compliant, p, cq, s)
+}
+
+fn campbell_of<M: Model<N, Params = Params>, const N: usize>(
+    m: &M,
+    p: &Params,
+    cq: f64,
+    s: &Setup,
+) -> Result<Campbell, DriveError> {
     let (lo, hi) = s.campbell_range;
     let rpms = gearbox_core::sweep_values(lo, hi, s.campbell_points, false);
     let pv = p.values();
-    let undamped_hz = elastic_hz(&m, &pv)?;
     let mut points = Vec::new();
     let mut failed_at = Vec::new();
-    let mut first = None;
+    let mut first: Option<OperatingPoint<N>> = None;
     for &rpm in &rpms {
         let w = rpm * std::f64::consts::TAU / 60.0;
         let pr = with_reference(p, [cq, cq], w);
-        match trim(&m, &pr, [cq, cq], w) {
-            Ok(t) => {
-                let x = SVector::from_iterator(t.x.iter().copied());
-                let u = [cq, cq, 1.0, 1.0];
-                let poles = trim_poles(&m, &pr, &t)?;
-                points.push(CampbellPoint::from_poles(rpm, pr.n_ref, &poles));
-                if first.is_none() {
-                    first = Some(OperatingPoint {
-                        rpm,
-                        x,
-                        u: u.to_vec(),
-                    });
-                }
+        let t = match trim(m, &pr, [cq, cq], w) {
+            Ok(t) => t,
+            Err(e) => {
+                failed_at.push((rpm, e.to_string()));
+                continue;
             }
-            Err(e) => failed_at.push((rpm, e.to_string())),
+        };
+        if let Some(f) = &first
+            && f.mode != t.mode
+        {
+            failed_at.push((
+                rpm,
+                format!(
+                    "the trim is in mode {}, not in the diagram's mode {}",
+                    describe_mode::<M, N>(&t.mode),
+                    describe_mode::<M, N>(&f.mode)
+                ),
+            ));
+            continue;
+        }
+        let poles = trim_poles(m, &pr, &t)?;
+        points.push(CampbellPoint::from_poles(rpm, pr.n_ref, &poles));
+        if first.is_none() {
+            first = Some(OperatingPoint {
+                rpm,
+                x: SVector::from_iterator(t.x.iter().copied()),
+                u: trim_inputs(&t).to_vec(),
+                mode: t.mode,
+            });
         }
     }
-    let excitations =
-        orders(&m, &pv, "rotor_l", first.as_ref()).map_err(|e| failed("orders")(e.to_string()))?;
+    let Some(op) = first else {
+        return Err(failed("Campbell diagram")(format!(
+            "no trim over {lo}–{hi} rpm (first: {})",
+            failed_at.first().map_or(String::new(), |f| f.1.clone())
+        )));
+    };
+    let undamped_hz = elastic_hz_in(m, &pv, &op.u, &op.mode)?;
+    let excitations = orders_in_mode(m, &pv, "rotor_l", &op.u, &op.mode, Some(&op))
+        .map_err(|e| failed("orders")(e.to_string()))?;
     let harmonics = 1;
     let cr = crossings(&undamped_hz, &excitations, harmonics, (lo, hi));
     let dcr = damped_crossings(&points, &excitations, harmonics);
     Ok(Campbell {
         reference: "rotor_l".into(),
+        mode: op.mode,
         undamped_hz,
         excitations,
         points,
@@ -585,8 +657,11 @@ pub struct DriveStudy {
     pub asymmetric_closed_form: f64,
     /// One engine out.
     pub engine_out: EngineOut,
-    /// Modes of both variants at the trim.
+    /// Modes of both variants at the trim, in its mode (both freewheels engaged).
     pub modes: Vec<Modes>,
+    /// The undamped modes of both variants in the mode [`Setup::mode`] asks for (empty
+    /// when it asks for none).
+    pub requested_modes: Vec<Modes>,
     /// The Campbell diagram (compliant variant).
     #[serde(skip)]
     pub campbell: Campbell,
@@ -595,6 +670,7 @@ pub struct DriveStudy {
 /// Run the study.
 pub fn run(p: &Params, s: &Setup) -> Result<DriveStudy, DriveError> {
     p.validate()?;
+    request(&Rigid, &s.mode)?;
     let (n, ic) = ratios(p);
     let w = s.hover_rpm * std::f64::consts::TAU / 60.0;
     let cq = s.hover_power / (w * w * w);
@@ -607,9 +683,22 @@ pub fn run(p: &Params, s: &Setup) -> Result<DriveStudy, DriveError> {
     let out = engine_out(&Rigid, &pr, &trim_sym, s)?;
     let compliant = trim(&Compliant, &pr, [cq, cq], w)?;
     let modes = vec![
-        modes_of(&Rigid, &pr, &trim_sym)?,
-        modes_of(&Compliant, &pr, &compliant)?,
+        modes_of(&Rigid, &pr, &trim_sym, None)?,
+        modes_of(&Compliant, &pr, &compliant, None)?,
     ];
+    let requested_modes = if s.mode.is_empty() {
+        Vec::new()
+    } else {
+        vec![
+            modes_of(&Rigid, &pr, &trim_sym, Some(&request(&Rigid, &s.mode)?))?,
+            modes_of(
+                &Compliant,
+                &pr,
+                &compliant,
+                Some(&request(&Compliant, &s.mode)?),
+            )?,
+        ]
+    };
     let campbell = campbell_diagram(p, cq, s)?;
     Ok(DriveStudy {
         setup: s.clone(),
@@ -621,6 +710,28 @@ pub fn run(p: &Params, s: &Setup) -> Result<DriveStudy, DriveError> {
         asymmetric_closed_form: closed,
         engine_out: out,
         modes,
+        requested_modes,
         campbell,
     })
+}
+
+/// A mode of the compliant variant (the Campbell diagram's) as `{ELEMENT: PHASE}` and in
+/// words.
+pub fn compliant_mode(mode: &SwitchMode) -> (BTreeMap<String, String>, String) {
+    names(&Compliant, mode)
+}
+
+fn names<M: Model<N>, const N: usize>(
+    _: &M,
+    mode: &SwitchMode,
+) -> (BTreeMap<String, String>, String) {
+    (mode_map::<M, N>(mode), describe_mode::<M, N>(mode))
+}
+
+/// The phases `specs` names, for the switching elements of `M`.
+fn request<M: Model<N>, const N: usize>(
+    _: &M,
+    specs: &[String],
+) -> Result<ModeRequest, DriveError> {
+    ModeRequest::parse::<M, N>(specs).map_err(|e| DriveError::Mode(e.to_string()))
 }

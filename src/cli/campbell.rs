@@ -8,7 +8,16 @@
 //! input (`--drive`, default the first input; the others from `--input NAME=VALUE`, default
 //! 0). A model with no steady operating point at some speed (one with mesh-phase states,
 //! whose phase never stands still) has no damped frequencies there; the undamped ones and the
-//! crossings are still given.
+//! crossings are still given. The range may start at 0 rpm: the operating point there is the
+//! rest state, its modes still exist, and the order lines start at the origin.
+//!
+//! **Mode.** A train with clutches, brakes or freewheels is analysed in one mode: each
+//! operating point's mode is found by the mode logic, with the phases `--mode
+//! ELEMENT=PHASE` fixes; the diagram's mode is the first point's, and its undamped
+//! frequencies, orders and damped frequencies all come from it (a stuck clutch joins its
+//! bodies into one constraint block, as a rigid mesh does). A speed whose point is in
+//! another mode is listed among the failed ones. `--guess NAME=VALUE` starts Newton at the
+//! first speed from a state (scaled to the speed).
 //!
 //! **Orders.** Per revolution of BODY: every shaft speed ratio (bodies turning at the same
 //! ratio are one order, `shaft(a, b)`), and for every mesh or planetary set with `teeth` the
@@ -19,20 +28,23 @@
 //! (kept within the range); `damped_crossings[]` the same for the damped frequencies,
 //! interpolated between grid points.
 //!
-//! **Output.** Text tables; `--json` with `model, variant, speed_of, range, rpm[],
-//! undamped_hz[], excitations[]{name, kind, order}, points[]{rpm, drive, damped_hz[],
-//! zeta[]}, failed[]{rpm, error}, crossings[], damped_crossings[]`; `--csv FILE` one row per
-//! speed (rpm, drive, damped frequencies); `--svg FILE` the diagram.
+//! **Output.** Text tables; `--json` with `model, variant, speed_of, range, mode{ELEMENT:
+//! PHASE}, mode_text, rpm[], undamped_hz[], excitations[]{name, kind, order},
+//! points[]{rpm, drive, damped_hz[], zeta[]}, failed[]{rpm, error}, crossings[],
+//! damped_crossings[]`; `--csv FILE` one row per speed (rpm, drive, damped frequencies);
+//! `--svg FILE` the diagram.
 
 use std::path::PathBuf;
 
 use serde_json::json;
 
 use super::common::{self, ModelArgs, check_writable, write_file};
+use super::point::{self, PointArgs};
 use super::{CliError, print_json};
 use gearbox::plot::{LINE_CHART_SIZE, LineChart, Marker, Series, line_chart};
 use gearbox::{
-    Campbell, CampbellOptions, Catalog, ExcitationKind, Model, ParamSet, VariantVisitor,
+    Campbell, CampbellOptions, Catalog, ExcitationKind, ModeRequest, Model, ParamSet,
+    VariantVisitor,
 };
 
 #[derive(clap::Args, Debug)]
@@ -46,7 +58,7 @@ pub struct Args {
     /// The body whose speed is the abscissa (see `gearbox equations MODEL`).
     #[arg(long = "speed-of", value_name = "BODY")]
     pub speed_of: String,
-    /// Speed range `A..B` in rpm.
+    /// Speed range `A..B` in rpm, `0 ≤ A < B`.
     #[arg(long, value_name = "A..B")]
     pub range: String,
     /// Number of operating points over the range (linearised for the damped frequencies).
@@ -64,9 +76,54 @@ pub struct Args {
     /// Write the Campbell diagram to this SVG file.
     #[arg(long, value_name = "FILE")]
     pub svg: Option<PathBuf>,
+    #[command(flatten)]
+    pub point: PointArgs,
     /// Machine-readable output.
     #[arg(long)]
     pub json: bool,
+}
+
+/// A speed range `A..B` in rpm (see [`common::range`]) with `A ≥ 0`: a Campbell diagram
+/// may start at rest.
+fn speed_range(flag: &str, s: &str) -> Result<(f64, f64), CliError> {
+    let (lo, hi) = common::range(flag, s)?;
+    if lo < 0.0 {
+        return Err(CliError::Usage(format!(
+            "{flag} {s}: speeds must be ≥ 0 (rpm)"
+        )));
+    }
+    Ok((lo, hi))
+}
+
+/// The mode request and the starting guess of `--mode` and `--guess`; the other
+/// operating-point flags do not apply (every point is the equilibrium at its speed).
+fn mode_and_guess<M: Model<N>, const N: usize>(
+    m: &M,
+    pv: &[f64],
+    a: &PointArgs,
+) -> Result<(ModeRequest, Option<nalgebra::SVector<f64, N>>), CliError> {
+    let not_here = |flag: &str| {
+        CliError::Usage(format!(
+            "{flag}: a Campbell diagram's operating points are the equilibria at each speed (only --mode and --guess apply)"
+        ))
+    };
+    if !a.at_state.is_empty() {
+        return Err(not_here("--at-state"));
+    }
+    if a.at_time.is_some() {
+        return Err(not_here("--at-time"));
+    }
+    if a.kind.is_some_and(|k| k != point::Kind::Equilibrium) {
+        return Err(not_here("--operating-point"));
+    }
+    let mode = ModeRequest::parse::<M, N>(&a.mode).map_err(|e| CliError::Usage(e.to_string()))?;
+    if a.guess.is_empty() {
+        return Ok((mode, None));
+    }
+    let values = point::named_values("--guess", &a.guess)?;
+    let x = gearbox::initial_state_from(m, pv, &nalgebra::SVector::zeros(), &values)
+        .map_err(|e| CliError::Usage(format!("--guess: {e}")))?;
+    Ok((mode, Some(x)))
 }
 
 fn kind(k: ExcitationKind) -> &'static str {
@@ -76,8 +133,12 @@ fn kind(k: ExcitationKind) -> &'static str {
     }
 }
 
+/// The palette colours of the order lines, one per distinct order: every colour but the
+/// undamped modes' blue (0) and the damped frequencies' grey (7).
+const ORDER_COLOURS: [usize; 12] = [1, 2, 3, 4, 5, 6, 8, 9, 10, 11, 12, 13];
+
 /// The diagram as a line chart: undamped frequencies solid, damped ones dashed in grey,
-/// each order in its colour (harmonic 1 solid, 2 and 3 dashed) up to 1.25 × the highest
+/// each order in its own colour (harmonic 1 solid, 2 and 3 dashed) up to 1.25 × the highest
 /// mode, crossings as dots. Frequencies spanning more than a factor 20 (a slow drive mode
 /// beside mesh modes) go on a logarithmic axis, from a third of the lowest mode.
 pub fn chart(c: &Campbell, title: &str, (lo, hi): (f64, f64), harmonics: usize) -> LineChart {
@@ -128,8 +189,8 @@ pub fn chart(c: &Campbell, title: &str, (lo, hi): (f64, f64), harmonics: usize) 
             );
         }
     }
-    let mut colour = 1;
-    for (order, label) in order_lines(c) {
+    for (k, (order, label)) in order_lines(c).into_iter().enumerate() {
+        let colour = ORDER_COLOURS[k % ORDER_COLOURS.len()];
         for h in 1..=harmonics {
             let slope = h as f64 * order / 60.0;
             if slope * lo > top {
@@ -153,10 +214,6 @@ pub fn chart(c: &Campbell, title: &str, (lo, hi): (f64, f64), harmonics: usize) 
                 s = s.dashed();
             }
             series.push(s);
-        }
-        colour += 1;
-        if colour == 7 {
-            colour += 1;
         }
     }
     let mut markers: Vec<Marker> = Vec::new();
@@ -247,7 +304,7 @@ impl VariantVisitor for Visit<'_> {
     type Output = Result<(), CliError>;
     fn visit<M: Model<N>, const N: usize>(self, m: M) -> Self::Output {
         let a = self.0;
-        let (lo, hi) = common::rpm_range("--range", &a.range)?;
+        let (lo, hi) = speed_range("--range", &a.range)?;
         common::bounded("--points", a.points, (2, 10_000), "operating points")?;
         common::bounded("--harmonics", a.harmonics, (1, 20), "harmonics")?;
         let p = common::params::<M, N>(&a.model)?;
@@ -285,15 +342,19 @@ impl VariantVisitor for Visit<'_> {
                 ))
             })?;
         }
+        let (mode, guess) = mode_and_guess(&m, &pv, &a.point)?;
         let rpm = gearbox::sweep_values(lo, hi, a.points, false);
         let opts = CampbellOptions {
             rpm: rpm.clone(),
             harmonics: a.harmonics,
             drive,
             inputs,
+            mode,
+            guess: guess.map(|x| x.as_slice().to_vec()).unwrap_or_default(),
         };
         let c = gearbox::campbell(&m, &pv, &a.speed_of, &opts)
             .map_err(|e| CliError::Failed(format!("{} / {}: {e}", M::TRAIN, M::VARIANT)))?;
+        let mode_text = (!M::SWITCHES.is_empty()).then(|| gearbox::describe_mode::<M, N>(&c.mode));
         for f in [&a.csv, &a.svg].into_iter().flatten() {
             check_writable("--csv/--svg", f)?;
         }
@@ -346,6 +407,8 @@ impl VariantVisitor for Visit<'_> {
                 "variant": M::VARIANT,
                 "speed_of": a.speed_of,
                 "range": [lo, hi],
+                "mode": point::mode_json::<M, N>(&c.mode),
+                "mode_text": mode_text,
                 "drive": M::INPUTS[drive],
                 "rpm": rpm,
                 "undamped_hz": c.undamped_hz,
@@ -367,6 +430,9 @@ impl VariantVisitor for Visit<'_> {
             a.speed_of,
             a.points
         );
+        if let Some(t) = &mode_text {
+            outln!("mode: {t}");
+        }
         outln!("undamped natural frequencies (Hz):");
         for (i, f) in c.undamped_hz.iter().enumerate() {
             outln!("  mode {:>2}  {f:>12.4}", i + 1);

@@ -2,6 +2,12 @@
 //! the spirit of `gearbox report`. One study exists, `tiltrotor_drive` (see
 //! `gearbox::drive_study`): hover trim, an asymmetric rotor load, one engine out, the modes
 //! and the Campbell diagram, as tables, SVG figures and `study.md` in DIR (default `out/`).
+//!
+//! The modes and the Campbell diagram are those of the powered trim in its consistent mode
+//! (both freewheels engaged); `--mode ELEMENT=PHASE` lists the undamped modes of another
+//! mode beside them (`--mode fw_l=backward --mode fw_r=backward`: the engines detached).
+//! The JSON's `campbell` has the diagram's mode, its points (the damped frequencies at each
+//! trimmed speed) and the speeds that failed.
 
 use super::{CliError, print_json, set};
 use gearbox::drive_study::{self, DriveStudy, Setup};
@@ -17,6 +23,11 @@ pub struct Args {
     /// Folder for the figures (SVG) and study.md.
     #[arg(long, default_value = "out")]
     pub out: std::path::PathBuf,
+    /// A further mode whose undamped modes are listed beside the trim's: a switching
+    /// element's phase `ELEMENT=PHASE` (repeatable; the others keep the trim's phase), e.g.
+    /// `fw_l=backward` for the left engine detached.
+    #[arg(long = "mode", value_name = "ELEMENT=PHASE")]
+    pub mode: Vec<String>,
     /// Print the tables only; write no files.
     #[arg(long)]
     pub no_figures: bool,
@@ -38,9 +49,13 @@ pub fn run(a: Args) -> Result<(), CliError> {
     }
     let mut params = gearbox::models::tiltrotor_drive::Params::default();
     set::apply(&mut params, &a.set)?;
-    let setup = Setup::default();
+    let setup = Setup {
+        mode: a.mode.clone(),
+        ..Setup::default()
+    };
     let s = drive_study::run(&params, &setup).map_err(|e| match e {
         drive_study::DriveError::Param(p) => CliError::Usage(p.to_string()),
+        e @ drive_study::DriveError::Mode(_) => CliError::Usage(e.to_string()),
         e => CliError::Failed(e.to_string()),
     })?;
     let written = if a.no_figures {
@@ -51,12 +66,19 @@ pub fn run(a: Args) -> Result<(), CliError> {
     if a.json {
         let mut v = serde_json::to_value(&s)
             .map_err(|e| CliError::Failed(format!("cannot write JSON: {e}")))?;
+        let c = &s.campbell;
         v["campbell"] = serde_json::json!({
-            "undamped_hz": s.campbell.undamped_hz,
-            "excitations": s.campbell.excitations.iter().map(|e| serde_json::json!({
+            "mode": drive_study::compliant_mode(&c.mode).0,
+            "undamped_hz": c.undamped_hz,
+            "excitations": c.excitations.iter().map(|e| serde_json::json!({
                 "name": e.name, "order": e.order,
             })).collect::<Vec<_>>(),
-            "crossings": s.campbell.crossings,
+            "points": c.points.iter().map(|p| serde_json::json!({
+                "rpm": p.rpm, "drive": p.drive, "damped_hz": p.damped_hz, "zeta": p.zeta,
+            })).collect::<Vec<_>>(),
+            "failed": c.failed.iter().map(|(r, e)| serde_json::json!({"rpm": r, "error": e})).collect::<Vec<_>>(),
+            "crossings": c.crossings,
+            "damped_crossings": c.damped_crossings,
         });
         v["files"] = serde_json::json!(written);
         return print_json(&v);
@@ -166,6 +188,40 @@ fn write_files(s: &DriveStudy, dir: &std::path::Path) -> Result<Vec<String>, Cli
     gearbox::output::write_atomic(&dir.join("study.md"), md.as_bytes()).map_err(fail)?;
     names.push("study.md".into());
     Ok(names)
+}
+
+/// The undamped modes of the mode `--mode` asks for, when it asks.
+fn requested_modes(s: &DriveStudy, w: &mut impl FnMut(String)) {
+    let Some(first) = s.requested_modes.first() else {
+        return;
+    };
+    w(format!(
+        "### Undamped modes in the mode {}",
+        first.mode_text
+    ));
+    w(String::new());
+    w("The structure with the phases --mode gives (the trim is not an operating point of this mode, so no damped modes).".into());
+    w(String::new());
+    for md in &s.requested_modes {
+        let und: Vec<String> = md.undamped_hz.iter().map(|f| format!("{f:.2}")).collect();
+        w(format!(
+            "**{}**. Undamped elastic modes (Hz): {}.",
+            md.variant,
+            und.join(", ")
+        ));
+        w(String::new());
+    }
+}
+
+/// The Campbell speeds without a trim in the diagram's mode, for its paragraph.
+fn failed_text(s: &DriveStudy) -> String {
+    match s.campbell.failed.first() {
+        None => String::new(),
+        Some((rpm, why)) => format!(
+            " No trim at {} of the speeds (first: {rpm} rpm, {why}).",
+            s.campbell.failed.len()
+        ),
+    }
 }
 
 fn n0(v: f64) -> String {
@@ -304,6 +360,13 @@ pub fn markdown(s: &DriveStudy, figures: &[(&str, &str)]) -> String {
     w(String::new());
     w("## Modes".into());
     w(String::new());
+    if let Some(md) = s.modes.first() {
+        w(format!(
+            "At the symmetric hover trim, in its mode: {} (both freewheels engaged, so each engine turns with its gearbox input as one constraint block). Undamped: the elastic modes of the structure in that mode. Damped: the poles λ of the linearisation at the trim, as the damped frequency Im λ/2π (the quantity the Campbell diagram plots) and ζ = −Re λ/|λ|.",
+            md.mode_text
+        ));
+        w(String::new());
+    }
     for md in &s.modes {
         let und: Vec<String> = md.undamped_hz.iter().map(|f| format!("{f:.2}")).collect();
         w(format!(
@@ -326,21 +389,24 @@ pub fn markdown(s: &DriveStudy, figures: &[(&str, &str)]) -> String {
             .map(|d| format!("{:.3}", d.re))
             .collect();
         w(format!(
-            "Damped at the trim: {}; real poles (1/s): {}.",
+            "Damped at the trim (Im λ/2π): {}; real poles (1/s): {}.",
             osc.join(", "),
             real.join(", ")
         ));
         w(String::new());
     }
+    requested_modes(s, &mut w);
     w("## Campbell diagram".into());
     w(String::new());
     w(format!(
-        "Compliant variant, trimmed at {} rotor speeds over {}–{} rpm (airplane mode {} rpm, helicopter mode {} rpm), the rotor torque coefficients held at the hover value (the load follows Ω², the power Ω³) and the governors' reference set for each speed; orders per revolution of the left rotor.",
+        "Compliant variant, trimmed at {} rotor speeds over {}–{} rpm (airplane mode {} rpm, helicopter mode {} rpm), the rotor torque coefficients held at the hover value (the load follows Ω², the power Ω³) and the governors' reference set for each speed; every trim in the mode {} (the engines engaged), whose structure gives the undamped modes and the critical speeds; the damped frequencies Im λ/2π of each trim's linearisation; orders per revolution of the left rotor.{}",
         s.setup.campbell_points,
         s.setup.campbell_range.0,
         s.setup.campbell_range.1,
         s.setup.airplane_rpm,
-        s.setup.hover_rpm
+        s.setup.hover_rpm,
+        drive_study::compliant_mode(&s.campbell.mode).1,
+        failed_text(s)
     ));
     w(String::new());
     w("| excitation | order |".into());

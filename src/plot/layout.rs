@@ -312,9 +312,18 @@ fn y_axis(panel: &Panel, ph: i32, reserve: f64) -> Axis {
         .chain(panel.zero_line.then_some(0.0));
     let (mut lo, mut hi) = bounds(ys);
     if matches!(panel.y_kind, YKind::Log) {
-        // Whole decades around the data; no linear padding or headroom.
+        // Whole decades around the data, no linear padding; with room reserved (a legend
+        // that no corner fits), the top rises until that fraction of the height is free
+        // above the data.
         let (lo, hi) = if lo > 0.0 { (lo, hi) } else { (1.0, 10.0) };
-        return Axis::log10(lo, hi, (ph / (45 * S)).max(2) as usize);
+        let f = (reserve / f64::from(ph)).clamp(0.0, 0.6);
+        let (a, b) = (lo.log10().floor(), hi.log10());
+        let top = if f > 0.0 {
+            10f64.powf((b - f * a) / (1.0 - f))
+        } else {
+            hi
+        };
+        return Axis::log10(lo, top, (ph / (45 * S)).max(2) as usize);
     }
     let span = hi - lo;
     if lo != 0.0 {

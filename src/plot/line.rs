@@ -41,7 +41,8 @@ impl Series {
     }
 
     /// The same series in palette colour `index` (0 blue, 1 red, 2 green, 3 orange, 4 purple,
-    /// 5 brown, 6 pink, 7 grey; further indices wrap around).
+    /// 5 brown, 6 pink, 7 grey, 8 cyan, 9 olive, 10 navy, 11 maroon, 12 light green, 13 gold;
+    /// further indices wrap around).
     pub fn colour(mut self, index: usize) -> Self {
         self.style.colour = Some(index);
         self

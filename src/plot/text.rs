@@ -33,8 +33,9 @@ pub(crate) const NOTE_PX: f64 = 12.0 * SF;
 pub(crate) const INK: RGBColor = RGBColor(34, 34, 34);
 
 /// The series palette: blue and red first (the report's Figures 4 and 5 use `'b'` and
-/// `'r'`), then colours that stay distinct from both.
-pub(crate) const PALETTE: [RGBColor; 8] = [
+/// `'r'`), then colours that stay distinct from both; after the grey, six more for charts
+/// of many lines (a Campbell diagram's orders).
+pub(crate) const PALETTE: [RGBColor; 14] = [
     RGBColor(0, 90, 200),    // blue
     RGBColor(220, 30, 30),   // red
     RGBColor(0, 150, 70),    // green
@@ -43,6 +44,12 @@ pub(crate) const PALETTE: [RGBColor; 8] = [
     RGBColor(140, 86, 60),   // brown
     RGBColor(220, 90, 170),  // pink
     RGBColor(110, 110, 110), // grey
+    RGBColor(0, 170, 190),   // cyan
+    RGBColor(150, 150, 0),   // olive
+    RGBColor(20, 30, 110),   // navy
+    RGBColor(120, 0, 40),    // maroon
+    RGBColor(100, 210, 60),  // light green
+    RGBColor(200, 170, 0),   // gold
 ];
 
 /// Palette colour `index`, wrapping around.

@@ -21,21 +21,24 @@ mod operating_point;
 mod orders;
 
 pub use crossings::{Crossing, crossings, damped_crossings};
-pub use operating_point::{OperatingPoint, operating_point};
-pub use orders::{Excitation, ExcitationKind, orders};
+pub use operating_point::{OperatingPoint, operating_point, operating_point_in_mode};
+pub use orders::{Excitation, ExcitationKind, orders, orders_in_mode};
 
-use nalgebra::SVector;
+use nalgebra::{DMatrix, SVector};
 
 use crate::error::AnalysisError;
 use crate::linalg::eigenvalues::eigenvalues;
 use crate::linear::modal::{Normalization, undamped_modes};
-use crate::model::{Model, derivatives};
+use crate::model::derivatives::jacobian_x_in;
+use crate::model::stuck_constraints::{mode_elimination, structure_in_mode};
+use crate::model::{Model, Structure, SwitchMode};
+use crate::operating_point::ModeRequest;
 
 /// Options of [`campbell`].
 #[derive(Clone, Debug, PartialEq)]
 pub struct CampbellOptions {
-    /// Reference speeds at which the operating point is solved and linearised (rpm), in
-    /// increasing order. Default: none (give them, e.g. 61 points over the range).
+    /// Reference speeds at which the operating point is solved and linearised (rpm, ≥ 0),
+    /// in increasing order. Default: none (give them, e.g. 61 points over the range).
     pub rpm: Vec<f64>,
     /// Harmonics of each order drawn and crossed: `1 ..= harmonics`. Default 3.
     pub harmonics: usize,
@@ -44,6 +47,12 @@ pub struct CampbellOptions {
     pub drive: usize,
     /// The other inputs' values at the operating points. Default: all zero.
     pub inputs: Vec<f64>,
+    /// Phases of switching elements fixed by name; the others are the ones the operating
+    /// points are in. Default: none fixed.
+    pub mode: ModeRequest,
+    /// Newton's starting state at the first speed (scaled to it), one value per state;
+    /// empty (the default): the least-norm state turning at the speed.
+    pub guess: Vec<f64>,
 }
 
 impl Default for CampbellOptions {
@@ -53,6 +62,8 @@ impl Default for CampbellOptions {
             harmonics: 3,
             drive: 0,
             inputs: Vec::new(),
+            mode: ModeRequest::none(),
+            guess: Vec::new(),
         }
     }
 }
@@ -95,13 +106,19 @@ impl CampbellPoint {
 pub struct Campbell {
     /// The reference body.
     pub reference: String,
-    /// Undamped natural frequencies of the elastic modes (Hz), ascending.
+    /// The mode of the switching elements every frequency and order is taken in: the mode
+    /// of the first operating point found (with the requested phases).
+    pub mode: SwitchMode,
+    /// Undamped natural frequencies of the elastic modes of the mode's structure (Hz),
+    /// ascending.
     pub undamped_hz: Vec<f64>,
     /// The excitation orders (shafts, then meshes).
     pub excitations: Vec<Excitation>,
-    /// Operating points where the equilibrium was found, with their damped modes.
+    /// Operating points where the equilibrium was found in the diagram's mode, with their
+    /// damped modes.
     pub points: Vec<CampbellPoint>,
-    /// Reference speeds where no operating point was found, with the reason.
+    /// Reference speeds where no operating point was found, or only one in another mode,
+    /// with the reason.
     pub failed: Vec<(f64, String)>,
     /// Crossings of the undamped frequencies with every excitation line.
     pub crossings: Vec<Crossing>,
@@ -109,64 +126,143 @@ pub struct Campbell {
     pub damped_crossings: Vec<Crossing>,
 }
 
+/// The undamped elastic frequencies (Hz) of a structure, ascending.
+pub fn elastic_hz(structure: &Structure) -> Result<Vec<f64>, AnalysisError> {
+    let modes = undamped_modes(structure, Normalization::MaxAbs)?;
+    let mut hz: Vec<f64> = modes
+        .modes
+        .iter()
+        .filter(|m| !m.rigid)
+        .map(|m| m.hz)
+        .collect();
+    hz.sort_by(f64::total_cmp);
+    Ok(hz)
+}
+
+/// The poles of the linearisation of `model` at `(x, u)` in `mode`, on the mode's own states
+/// (each stuck constraint eliminates one: `A_r = P A Q`).
+pub fn poles_in_mode<M: Model<N>, const N: usize>(
+    model: &M,
+    p: &[f64],
+    x: &SVector<f64, N>,
+    u: &[f64],
+    mode: &SwitchMode,
+) -> Result<Vec<nalgebra::Complex<f64>>, AnalysisError> {
+    if M::SWITCHES.is_empty() {
+        let (_, a) = jacobian_x_in(model, p, x, u, None);
+        return eigenvalues(&DMatrix::from_fn(N, N, |i, j| a[(i, j)]), "A", "campbell");
+    }
+    let (_, a) = jacobian_x_in(model, p, x, u, Some(mode));
+    let e = mode_elimination(model, p, u, mode);
+    let ar = DMatrix::from_fn(e.kept.len(), e.kept.len(), |r, c| {
+        (0..N).map(|k| a[(e.kept[r], k)] * e.q[(k, c)]).sum()
+    });
+    eigenvalues(&ar, "A", "campbell")
+}
+
 /// The Campbell diagram of `model` against the speed of `body` over `opts.rpm`.
 ///
-/// Errors: an unknown body or input, an empty grid, a structure without elastic modes, or
-/// a train whose orders cannot be determined (no rigid-body rotation and no operating
-/// point).
+/// Every operating point is found in its mode (the phases `opts.mode` fixes, the rest from
+/// the mode logic); the diagram's mode is the first point's, and the undamped frequencies,
+/// the orders and every damped frequency are of that mode (a point found in another mode is
+/// listed as failed, with the two modes). Without any point, the mode is the requested
+/// phases with no other element stuck.
+///
+/// Errors: an unknown body or input, an empty grid or a negative speed, a structure without
+/// elastic modes, or a train whose orders cannot be determined (several rigid-body
+/// rotations in its mode and no turning operating point).
 pub fn campbell<M: Model<N>, const N: usize>(
     model: &M,
     p: &[f64],
     body: &str,
     opts: &CampbellOptions,
 ) -> Result<Campbell, AnalysisError> {
-    const CTX: &str = "campbell";
-    if opts.rpm.is_empty() || opts.rpm.iter().any(|r| !(r.is_finite() && *r > 0.0)) {
+    if opts.rpm.is_empty() || opts.rpm.iter().any(|r| !(r.is_finite() && *r >= 0.0)) {
         return Err(AnalysisError::InvalidArgument {
             name: "rpm",
-            context: CTX,
-            reason: "the speed grid must hold finite speeds > 0".into(),
+            context: "campbell",
+            reason: "the speed grid must hold finite speeds ≥ 0".into(),
         });
     }
-    let modes = undamped_modes(&model.structure(p), Normalization::MaxAbs)?;
-    let mut undamped_hz: Vec<f64> = modes
-        .modes
-        .iter()
-        .filter(|m| !m.rigid)
-        .map(|m| m.hz)
+    let sweep = sweep(model, p, body, opts)?;
+    let inputs: Vec<f64> = (0..M::INPUTS.len())
+        .map(|i| opts.inputs.get(i).copied().unwrap_or(0.0))
         .collect();
-    undamped_hz.sort_by(f64::total_cmp);
-
-    let mut points = Vec::new();
-    let mut failed = Vec::new();
-    let mut guess: Option<(SVector<f64, N>, f64)> = None;
-    let mut first_op: Option<OperatingPoint<N>> = None;
-    for &rpm in &opts.rpm {
-        match operating_point(model, p, body, rpm, opts.drive, &opts.inputs, guess) {
-            Ok(op) => {
-                guess = Some((op.x, op.u[opts.drive]));
-                let (_, a) = derivatives::jacobian_x(model, p, &op.x, &op.u);
-                let a = nalgebra::DMatrix::from_fn(N, N, |i, j| a[(i, j)]);
-                let poles = eigenvalues(&a, "A", CTX)?;
-                points.push(CampbellPoint::from_poles(rpm, op.u[opts.drive], &poles));
-                if first_op.is_none() {
-                    first_op = Some(op);
-                }
-            }
-            Err(e) => failed.push((rpm, e.to_string())),
-        }
-    }
-    let excitations = orders(model, p, body, first_op.as_ref())?;
+    let (mode, u) = match sweep.ops.first() {
+        Some(op) => (op.mode, op.u.clone()),
+        None => (opts.mode.apply(&SwitchMode::new(M::SWITCHES.len())), inputs),
+    };
+    let undamped_hz = elastic_hz(&structure_in_mode(model, p, &u, &mode))?;
+    let turning = sweep.ops.iter().find(|op| op.rpm > 0.0);
+    let excitations = orders_in_mode(model, p, body, &u, &mode, turning)?;
     let (lo, hi) = (opts.rpm[0], opts.rpm[opts.rpm.len() - 1]);
     let crossings = crossings(&undamped_hz, &excitations, opts.harmonics, (lo, hi));
-    let damped_crossings = damped_crossings(&points, &excitations, opts.harmonics);
+    let damped_crossings = damped_crossings(&sweep.points, &excitations, opts.harmonics);
     Ok(Campbell {
         reference: body.to_string(),
+        mode,
         undamped_hz,
         excitations,
-        points,
-        failed,
+        points: sweep.points,
+        failed: sweep.failed,
         crossings,
         damped_crossings,
     })
+}
+
+/// The operating points of a sweep in one mode, their damped modes, and the speeds that
+/// failed.
+struct Sweep<const N: usize> {
+    ops: Vec<OperatingPoint<N>>,
+    points: Vec<CampbellPoint>,
+    failed: Vec<(f64, String)>,
+}
+
+/// The operating points over `opts.rpm`, each from the previous one, kept where they are
+/// in the first point's mode.
+fn sweep<M: Model<N>, const N: usize>(
+    model: &M,
+    p: &[f64],
+    body: &str,
+    opts: &CampbellOptions,
+) -> Result<Sweep<N>, AnalysisError> {
+    let mut out = Sweep {
+        ops: Vec::new(),
+        points: Vec::new(),
+        failed: Vec::new(),
+    };
+    let mut start: Option<(SVector<f64, N>, f64, Option<SwitchMode>)> =
+        (opts.guess.len() == N).then(|| (SVector::from_column_slice(&opts.guess), 0.0, None));
+    for &rpm in &opts.rpm {
+        let at = (rpm, opts.drive, opts.inputs.as_slice());
+        let op = match operating_point_in_mode(model, p, body, at, &opts.mode, start) {
+            Ok(op) => op,
+            Err(e @ (AnalysisError::InvalidArgument { .. } | AnalysisError::Param(_))) => {
+                return Err(e);
+            }
+            Err(e) => {
+                out.failed.push((rpm, e.to_string()));
+                continue;
+            }
+        };
+        start = Some((op.x, op.u[opts.drive], Some(op.mode)));
+        if let Some(first) = out.ops.first()
+            && first.mode != op.mode
+        {
+            out.failed.push((
+                rpm,
+                format!(
+                    "the operating point is in mode {}, not in the diagram's mode {} (--mode fixes a phase)",
+                    crate::hybrid::switching::describe_mode::<M, N>(&op.mode),
+                    crate::hybrid::switching::describe_mode::<M, N>(&first.mode)
+                ),
+            ));
+            continue;
+        }
+        let poles = poles_in_mode(model, p, &op.x, &op.u, &op.mode)?;
+        out.points
+            .push(CampbellPoint::from_poles(rpm, op.u[opts.drive], &poles));
+        out.ops.push(op);
+    }
+    Ok(out)
 }

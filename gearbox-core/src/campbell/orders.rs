@@ -5,13 +5,18 @@
 //! (`K φ = 0`) gives those multiples exactly. Where they have several (a planetary set with
 //! two members free), the ratios depend on the operating point, and the point's speeds are
 //! used.
+//!
+//! In a mode of the switching elements the kinematics are the mode's: a stuck clutch or an
+//! engaged freewheel joins its bodies, so the rigid-body rotation is that of the mode's
+//! structure (mapped back to every speed by `ν = Q z`).
 
 use nalgebra::SVector;
 
 use super::operating_point::{OperatingPoint, speed_row};
 use crate::error::AnalysisError;
 use crate::linear::modal::{Normalization, undamped_modes};
-use crate::model::{Model, toothed};
+use crate::model::stuck_constraints::mode_structure;
+use crate::model::{Model, SwitchMode, toothed};
 
 /// What excites at an order.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -35,34 +40,54 @@ pub struct Excitation {
 }
 
 /// The shaft orders (one per distinct speed ratio, the bodies named) and the mesh orders of
-/// `model` per revolution of `body`, from the single rigid-body rotation of its structure,
-/// else from `at` (an operating point).
+/// `model` per revolution of `body`, from the single rigid-body rotation of its structure
+/// in the mode of `at` (no element stuck without it), else from `at` (an operating point).
 pub fn orders<M: Model<N>, const N: usize>(
     model: &M,
     p: &[f64],
     body: &str,
     at: Option<&OperatingPoint<N>>,
 ) -> Result<Vec<Excitation>, AnalysisError> {
+    let free = SwitchMode::new(M::SWITCHES.len());
+    let (u, mode) = match at {
+        Some(op) => (op.u.clone(), op.mode),
+        None => (vec![0.0; M::INPUTS.len()], free),
+    };
+    orders_in_mode(model, p, body, &u, &mode, at)
+}
+
+/// [`orders`] in `mode` at the inputs `u`: from the single rigid-body rotation of the
+/// mode's structure, else from `at`.
+pub fn orders_in_mode<M: Model<N>, const N: usize>(
+    model: &M,
+    p: &[f64],
+    body: &str,
+    u: &[f64],
+    mode: &SwitchMode,
+    at: Option<&OperatingPoint<N>>,
+) -> Result<Vec<Excitation>, AnalysisError> {
     const CTX: &str = "orders";
     let s = speed_row(model, p, body)?;
-    let st = model.structure(p);
-    let modes = undamped_modes(&st, Normalization::MaxAbs)?;
+    let ms = mode_structure(model, p, u, mode);
+    let modes = undamped_modes(&ms.structure, Normalization::MaxAbs)?;
     let rigid: Vec<_> = modes.modes.iter().filter(|m| m.rigid).collect();
     let x: SVector<f64, N> = match (rigid.as_slice(), at) {
         ([m], _) => {
             let mut x = SVector::<f64, N>::zeros();
-            for (j, &i) in st.speed_states.iter().enumerate() {
-                x[i] = m.shape[j];
+            let shape = nalgebra::DVector::from_column_slice(&m.shape);
+            let speeds = &ms.q * shape;
+            for (j, &i) in ms.speed_states.iter().enumerate() {
+                x[i] = speeds[j];
             }
             x
         }
-        (_, Some(op)) => op.x,
+        (_, Some(op)) if s.dot(&op.x) != 0.0 => op.x,
         _ => {
             return Err(AnalysisError::InvalidArgument {
                 name: "body",
                 context: CTX,
                 reason: format!(
-                    "{}::{} has {} rigid-body rotations and no operating point was found: its speed ratios are not fixed",
+                    "{}::{} has {} rigid-body rotations in its mode and no turning operating point was found: its speed ratios are not fixed",
                     M::TRAIN,
                     M::VARIANT,
                     rigid.len()

@@ -12,6 +12,7 @@ mod conformance;
 mod convergence;
 mod differential;
 mod drive;
+mod drive_modes;
 mod energy;
 mod equation_text;
 mod events;

@@ -607,3 +607,57 @@ fn equations_in_the_stuck_mode_show_the_constraint() {
     assert_eq!(j["mode"]["clutch"], "forward");
     assert_eq!(j["switching"][0]["slip"], "q1 - q2");
 }
+
+#[test]
+fn sensitivities_of_the_locked_launch_match_central_differences_of_the_hand_model() {
+    let p = launch::Params::default();
+    let (s, mode) = gearbox::modal_sensitivity_in(
+        &launch::Open,
+        &p,
+        &[T_E, 1.0],
+        &ModeRequest::none(),
+        &gearbox::SensitivityOptions::default(),
+    )
+    .unwrap();
+    assert_eq!(mode.phase(0), gearbox::Phase::Stuck);
+    let i_v = launch::Open::STATES
+        .iter()
+        .position(|s| *s == "speed(vehicle)")
+        .unwrap();
+    let speed = |c_a: f64| {
+        let q = launch::Params { c_a, ..p.clone() };
+        vehicle_speed(&q, &locked(&q))
+    };
+    let h = 1e-6 * p.c_a;
+    let fd = (speed(p.c_a + h) - speed(p.c_a - h)) / (2.0 * h);
+    let (_, dx) = s.dx.iter().find(|(n, _)| *n == "c_a").unwrap();
+    assert!(
+        (dx[i_v] - fd).abs() < 1e-6 * fd.abs(),
+        "{} vs {fd}",
+        dx[i_v]
+    );
+    // The shuffle mode's ωn against the hand model's poles at k_t ± h.
+    let shuffle = |k_t: f64| {
+        let q = launch::Params { k_t, ..p.clone() };
+        let (a, _) = hand_state_space(&q, &locked(&q));
+        sorted_poles(&a)
+            .into_iter()
+            .filter(|z| z.im > 1.0)
+            .map(|z| z.norm())
+            .fold(f64::INFINITY, f64::min)
+    };
+    let h = 1e-5 * p.k_t;
+    let fd = (shuffle(p.k_t + h) - shuffle(p.k_t - h)) / (2.0 * h);
+    let md = s
+        .modes
+        .iter()
+        .filter(|m| m.pole.im > 1.0)
+        .min_by(|a, b| a.wn.total_cmp(&b.wn))
+        .unwrap();
+    let k = s.param_index("k_t").unwrap();
+    assert!(
+        (md.dwn[k] - fd).abs() < 1e-5 * fd.abs(),
+        "{} vs {fd}",
+        md.dwn[k]
+    );
+}

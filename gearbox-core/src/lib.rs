@@ -208,6 +208,7 @@ pub use linear::polynomial::Polynomial;
 pub use linear::sensitivity::{
     ModalSensitivity, ModeSensitivity, SensitivityOptions, modal_sensitivity,
 };
+pub use linear::sensitivity_in_mode::modal_sensitivity_in;
 pub use linear::step_response::{StepResponse, matlab_step_grid, report_step, step_response, zoh};
 pub use linear::transfer_function::TransferFunction;
 

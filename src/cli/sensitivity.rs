@@ -29,6 +29,10 @@ pub struct Args {
     /// `--input NAME=VALUE`.
     #[arg(long, allow_hyphen_values = true)]
     pub at: Option<f64>,
+    /// A switching element's phase at the equilibrium, `ELEMENT=PHASE` (repeatable; the
+    /// others in the phase the equilibrium is in): the sensitivities of that mode.
+    #[arg(long = "mode", value_name = "ELEMENT=PHASE")]
+    pub mode: Vec<String>,
     /// Machine-readable output.
     #[arg(long)]
     pub json: bool,
@@ -74,15 +78,16 @@ impl VariantVisitor for Visit<'_> {
         if let Some(p) = &a.svg {
             check_writable("--svg", p)?;
         }
-        if !M::SWITCHES.is_empty() {
-            return Err(CliError::Usage(format!(
-                "{} / {}: sensitivity needs a smooth model; this variant has switching elements",
-                M::TRAIN,
-                M::VARIANT
-            )));
-        }
-        let s = modal_sensitivity(&m, &params, &u, &SensitivityOptions::default())
-            .map_err(|e| CliError::Failed(format!("{} / {}: {e}", M::TRAIN, M::VARIANT)))?;
+        let request = gearbox::ModeRequest::parse::<M, N>(&a.mode)
+            .map_err(|e| CliError::Usage(e.to_string()))?;
+        let (s, mode) = if M::SWITCHES.is_empty() {
+            let s = modal_sensitivity(&m, &params, &u, &SensitivityOptions::default())
+                .map_err(super::point::failed::<M, N>)?;
+            (s, gearbox::SwitchMode::new(0))
+        } else {
+            gearbox::modal_sensitivity_in(&m, &params, &u, &request, &SensitivityOptions::default())
+                .map_err(super::point::failed::<M, N>)?
+        };
         // The dominant mode: closest to the imaginary axis, among those with derivatives.
         let dominant = s
             .modes
@@ -122,6 +127,7 @@ impl VariantVisitor for Visit<'_> {
             return print_json(&json!({
                 "model": M::TRAIN, "variant": M::VARIANT, "inputs": M::INPUTS, "u": u,
                 "state_names": M::STATES.as_slice(),
+                "mode": super::point::mode_json::<M, N>(&mode),
                 "params": by_param(names, &s.values),
                 "equilibrium": {"x": s.x, "dx": dx},
                 "dominant": dominant,

@@ -12,6 +12,7 @@
 //! * [`modal`]: undamped modes from the structure, damped modes from the poles;
 //! * [`sensitivity`]: exact sensitivities of the equilibrium and the damped modes to the
 //!   parameters;
+//! * [`sensitivity_in_mode`]: the same in a mode of the switching elements;
 //! * [`step_response`]: step responses of the linear model, exact at the samples.
 
 pub mod bode;
@@ -24,6 +25,7 @@ pub mod parameter_sweep;
 pub mod parameter_sweep_parallel;
 pub mod polynomial;
 pub mod sensitivity;
+pub mod sensitivity_in_mode;
 pub mod step_response;
 #[cfg(test)]
 pub(crate) mod test_models;

@@ -40,7 +40,7 @@ use crate::error::AnalysisError;
 use crate::linalg::eigenvalues::eigenvalues;
 use crate::model::params::ParamSet;
 
-const CTX: &str = "modal sensitivity";
+pub(crate) const CTX: &str = "modal sensitivity";
 
 /// Options of [`modal_sensitivity`].
 #[derive(Clone, Debug)]
@@ -181,7 +181,7 @@ pub fn modal_sensitivity<M: Model<N>, const N: usize>(
 }
 
 /// The damped modes of `a` with their sensitivities, given `dA/dp_j`, in increasing `ω_n`.
-fn modes_of(
+pub(crate) fn modes_of(
     a: &DMatrix<f64>,
     da: &[DMatrix<f64>],
     p: &[f64],

@@ -360,7 +360,7 @@ impl VariantVisitor for Visit<'_> {
         }
         if let Some(path) = &a.svg {
             let title = format!(
-                "{} ({}): Campbell diagram against the speed of {}",
+                "{} ({}): Campbell diagram, speed of {}",
                 M::TRAIN,
                 M::VARIANT,
                 a.speed_of

@@ -15,6 +15,53 @@
 //! Orders are per revolution of the reference body: a shaft turning at `Ω_b` has order
 //! `|Ω_b/Ω_ref|`, a mesh of `z` teeth on gear A in a housing H the order
 //! `z·|Ω_A − Ω_H|/|Ω_ref|` (see [`crate::model::toothed`]).
+//!
+//! A train with switching elements is analysed in one mode, the operating points' (see
+//! [`campbell`]): a stuck clutch joins its bodies as a rigid mesh does.
+//!
+//! ```
+//! use gearbox_core::*;
+//!
+//! gear_train! {
+//!     /// An engine driving a load through a friction clutch and a shaft.
+//!     pub train launch {
+//!         /// Engine inertia [kg·m²]
+//!         param j_e = 0.2;
+//!         /// Clutch disc inertia [kg·m²]
+//!         param j_d = 0.05;
+//!         /// Load inertia [kg·m²]
+//!         param j_l = 1.0;
+//!         /// Shaft stiffness [N·m/rad]
+//!         param k = 1000.0;
+//!         /// Load drag [N·m·s/rad]
+//!         param c = 0.01;
+//!         input t_e;
+//!         body engine { inertia: j_e }
+//!         body disc { inertia: j_d }
+//!         body load { inertia: j_l }
+//!         clutch clutch: engine -> disc { kinetic: 100.0, static: 120.0 }
+//!         shaft shaft: disc -> load { stiffness: k, damping: 0.5 }
+//!         friction drag: load = |w| c * w;
+//!         torque t_e -> engine;
+//!     }
+//! }
+//!
+//! let p = ParamSet::values(&launch::Params::default());
+//! let opts = CampbellOptions { rpm: vec![0.0, 1000.0, 2000.0], ..Default::default() };
+//! let c = campbell(&launch::Default, &p, "engine", &opts).unwrap();
+//! // Stuck at every speed: engine and disc one block, so one mode √(k(J₁ + J₂)⁻¹ + k/J₃).
+//! assert_eq!(describe_mode::<launch::Default, 4>(&c.mode), "clutch stuck");
+//! let w = (1000.0 / 0.25 + 1000.0 / 1.0f64).sqrt();
+//! assert!((c.undamped_hz[0] - w / std::f64::consts::TAU).abs() < 1e-9);
+//! assert_eq!((c.undamped_hz.len(), c.points.len()), (1, 3));
+//! // At rest no torque holds it; at 1000 rpm the drag c·Ω.
+//! assert_eq!(c.points[0].drive, 0.0);
+//! assert!((c.points[1].drive - 0.01 * 1000.0 * std::f64::consts::TAU / 60.0).abs() < 1e-9);
+//! // Asking for the stuck mode gives the same diagram.
+//! let request = ModeRequest::parse::<launch::Default, 4>(&["clutch=stuck".into()]).unwrap();
+//! let given = campbell(&launch::Default, &p, "engine", &CampbellOptions { mode: request, ..opts });
+//! assert_eq!(given.unwrap(), c);
+//! ```
 
 mod crossings;
 mod operating_point;

@@ -263,6 +263,27 @@ fn a_compound_damping_keeps_its_parentheses() {
     );
     let n = RoundTrip { seed: 7 }.visit(R).unwrap();
     assert_eq!(n, 4);
+    // The text, without the parentheses, is a different value: the comparison
+    // tells them apart.
+    let wrong = q1.replace(
+        "(c - beta/(r1*r1/j1 + r2*r2/j2))*",
+        "c - beta/(r1*r1/j1 + r2*r2/j2)*",
+    );
+    let p = reduced_damping::Params::default().values();
+    let info = <reduced_damping::Params as ParamSet>::INFO;
+    let x = [3.0, -1.0, 2e-6, 0.4];
+    let mut values: HashMap<String, f64> = info
+        .iter()
+        .zip(&p)
+        .map(|(i, v)| (i.name.to_string(), *v))
+        .collect();
+    values.insert("t1".into(), 5.0);
+    values.extend((0..4).map(|i| (format!("q{}", i + 1), x[i])));
+    let env = Env::new(values, HashMap::new());
+    let f = R.rhs(&p, &x, &[5.0]);
+    let eval = |t: &str| env.eval(&definition(t).unwrap().1).unwrap();
+    assert!(compare(eval(q1), f[0], String::new).is_ok());
+    assert!(compare(eval(&wrong), f[0], String::new).is_err());
 }
 
 /// A divisor that is a sum is parenthesised: shaft10's end lumps weigh

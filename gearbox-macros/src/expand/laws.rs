@@ -2,7 +2,7 @@
 //! dual number, so an analysis that meets a NaN or ∞ can name the law.
 
 use proc_macro2::TokenStream;
-use quote::{ToTokens, quote};
+use quote::{ToTokens, format_ident, quote};
 
 use super::code::{Prelude, deflection_sym};
 use crate::derive::{Variant, outputs::state_sym};
@@ -34,6 +34,10 @@ pub fn laws_fn(train: &Train, v: &Variant, pre: &Prelude) -> TokenStream {
             type D = f64;
             #params #values #inputs #states #ratios
             let mut __laws = #krate::__private::Vec::with_capacity(#count);
+            let __pd: #krate::__private::Vec<#krate::__private::Dual64> =
+                p.iter().map(|&v| #krate::__private::Dual64::from(v)).collect();
+            let __ud: #krate::__private::Vec<#krate::__private::Dual64> =
+                u.iter().map(|&v| #krate::__private::Dual64::from(v)).collect();
             #(#entries)*
             __laws
         }
@@ -80,26 +84,35 @@ fn law_entry(train: &Train, v: &Variant, i: usize) -> Option<TokenStream> {
         )
     };
     let code = expr::generic(body);
+    // The statement the right-hand side binds the law with (`expand/code.rs`), spans and
+    // all.
+    let span = expr::span_of(body);
+    let (arg, f) = (format_ident!("__arg"), format_ident!("__f"));
+    let law = quote::quote_spanned! {span=> let #f: D = { let #var: D = #arg; #code }; };
     let text = expr::text(&body.to_token_stream());
     let (name, var_text) = (&e.name, var.to_string());
     let pbind = train.params.iter().enumerate().map(|(j, p)| {
         let n = &p.name;
-        quote!(let #n: D = <D as ::core::convert::From<f64>>::from(p[#j]);)
+        quote!(let #n: D = p[#j];)
     });
     let ubind = train.inputs.iter().enumerate().map(|(j, u)| {
         let n = &u.name;
-        quote!(let #n: D = <D as ::core::convert::From<f64>>::from(u[#j]);)
+        quote!(let #n: D = u[#j];)
     });
+    // Generic over D and bound as in the right-hand side, so that a type error in the law
+    // is the same error at the same place, reported once.
     Some(quote! {
         {
-            let __at: f64 = #at;
-            let __law: #krate::__private::Dual64 = {
-                type D = #krate::__private::Dual64;
+            #[allow(unused_variables, unused_parens, non_snake_case, clippy::all)]
+            fn __law<D: #krate::__private::DualNum<Primitive = f64> + ::core::marker::Copy>(p: &[D], u: &[D], #arg: D) -> D {
                 #(#pbind)*
                 #(#ubind)*
-                let #var: D = #krate::__private::Dual64::new(__at, 1.0);
-                #code
-            };
+                #law
+                #f
+            }
+            let __at: f64 = #at;
+            let __lv: #krate::__private::Dual64 =
+                __law(&__pd, &__ud, #krate::__private::Dual64::new(__at, 1.0));
             __laws.push(#krate::__private::LawValue {
                 kind: #kind,
                 name: #name,
@@ -107,8 +120,8 @@ fn law_entry(train: &Train, v: &Variant, i: usize) -> Option<TokenStream> {
                 var: #var_text,
                 argument: #argument,
                 at: __at,
-                value: __law.re,
-                slope: __law.eps,
+                value: __lv.re,
+                slope: __lv.eps,
             });
         }
     })

@@ -487,6 +487,43 @@ fn the_launch_through_the_commands_in_its_stuck_mode_both_ways() {
             assert_eq!(found.get(key), asked.get(key), "{cmd:?}: {key}");
         }
     }
+    // Monte Carlo and sensitivities: the whole report is the same both ways.
+    for cmd in [
+        &[
+            "montecarlo",
+            "launch",
+            "--samples",
+            "6",
+            "--vary",
+            "k_p=normal(10000,500)",
+            "--torque",
+            "100",
+            "--at",
+            "100",
+            "--input",
+            "engage=1",
+            "--solver",
+            "stiff",
+            "--t-end",
+            "1",
+            "--output",
+            "vehicle_speed",
+            "--json",
+        ][..],
+        &[
+            "sensitivity",
+            "launch",
+            "--input",
+            "t_e=100",
+            "--input",
+            "engage=1",
+            "--json",
+        ],
+    ] {
+        let found = json(cmd);
+        let asked = json(&[cmd, &["--mode", "clutch=stuck"]].concat());
+        assert_eq!(found, asked, "{cmd:?}");
+    }
 }
 
 #[test]

@@ -16,6 +16,8 @@
 use std::sync::atomic::{AtomicUsize, Ordering};
 
 use super::parameter_sweep::{SweepError, SweepPoint, parameter_sweep_in};
+#[cfg(any(test, doc))]
+use super::parameter_sweep::parameter_sweep;
 use crate::model::Model;
 use crate::model::params::{ParamError, ParamSet};
 use crate::operating_point::ModeRequest;

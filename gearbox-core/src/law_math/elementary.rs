@@ -72,18 +72,21 @@ pub fn cbrt(x: f64, order: usize) -> [f64; 4] {
 }
 
 /// `xⁿ`: each derivative `n(n−1)…(n−k+1)·x^(n−k)` is exactly 0 when its coefficient is
-/// (no `0·∞` at `x = 0`).
+/// (no `0·∞` at `x = 0`). Straight-line code, so that every `powi` has a constant exponent
+/// after inlining and becomes multiplications (a loop over k left `x^(n−k)` to the
+/// `__powidf2` library call).
 #[inline(always)]
 pub fn powi(x: f64, n: i32, order: usize) -> [f64; 4] {
     let mut c = [x.powi(n), 0.0, 0.0, 0.0];
-    let mut coef = 1.0;
-    for (k, ck) in c.iter_mut().enumerate().take(order.min(3) + 1).skip(1) {
-        coef *= f64::from(n) - (k - 1) as f64;
-        *ck = if coef == 0.0 {
-            0.0
-        } else {
-            coef * x.powi(n - k as i32)
-        };
+    let nf = f64::from(n);
+    if order >= 1 && n != 0 {
+        c[1] = nf * x.powi(n - 1);
+    }
+    if order >= 2 && n != 0 && n != 1 {
+        c[2] = nf * (nf - 1.0) * x.powi(n - 2);
+    }
+    if order >= 3 && n != 0 && n != 1 && n != 2 {
+        c[3] = nf * (nf - 1.0) * (nf - 2.0) * x.powi(n - 3);
     }
     c
 }

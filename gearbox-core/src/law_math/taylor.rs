@@ -55,8 +55,10 @@ where
     }
     let x0 = x.re();
     let c = taylor(x0, order);
+    // δ·f′ + f: the scalar subtraction and addition touch the real part only, and only the
+    // scaling touches every part, as num-dual's own chain rule does.
     let delta = x - x0;
-    let mut r = D::from(c[0]) + times(delta, c[1]);
+    let mut r = times(delta, c[1]) + c[0];
     if order >= 2 {
         let d2 = delta * delta;
         r += times(d2, 0.5 * c[2]);

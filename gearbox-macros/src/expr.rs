@@ -167,6 +167,10 @@ pub fn generic(expr: &Expr) -> TokenStream {
         let f = &m.method;
         Some(match (name.as_str(), m.args.first_mut()) {
             (_, None) => quote_spanned! {span=> #module::#f(#recv) },
+            // A small literal power is num-dual's own `powi`, which multiplies out (0, 1, 2)
+            // or takes `x^(n−3)` times the rest: finite with exact derivatives at 0, and the
+            // code the hot right-hand sides (the tiltrotor's `w.powi(3)` drag) had.
+            ("powi", Some(n)) if small_power(n) => quote_spanned! {span=> #recv.powi(#n) },
             ("powi", Some(n)) => quote_spanned! {span=> #module::powi(#recv, #n) },
             ("powf", Some(a)) => match number(a) {
                 Some(v) => {
@@ -188,6 +192,16 @@ pub fn generic(expr: &Expr) -> TokenStream {
     Rewrite.visit_expr_mut(&mut e);
     let span = expr.span();
     quote_spanned! {span=> (#e) }
+}
+
+/// An integer literal exponent in `0..=16`.
+fn small_power(e: &Expr) -> bool {
+    match e {
+        Expr::Lit(syn::ExprLit {
+            lit: Lit::Int(i), ..
+        }) => i.base10_parse::<u32>().is_ok_and(|n| n <= 16),
+        _ => false,
+    }
 }
 
 fn lit_value(l: &Lit) -> Option<f64> {
@@ -358,12 +372,18 @@ mod tests {
         let t = generic(&e).to_string().replace(' ', "");
         assert!(t.contains("__gearbox_law::tanh(w)"), "{t}");
         assert!(t.contains("__gearbox_law::powf(d,1.5f64)"), "{t}");
+        // A small literal power is num-dual's own; a large or computed one the law's.
         assert!(
-            t.contains("__gearbox_law::powi(__gearbox_law::min(a,b),2)"),
+            t.contains("(__gearbox_law::min(a,b)).powi(2)")
+                || t.contains("__gearbox_law::min(a,b).powi(2)"),
             "{t}"
         );
         // Not a law function: num-dual's method, as written.
         assert!(t.contains("x.exp_m1()"), "{t}");
+        let e: Expr = syn::parse_str("w.powi(40) + w.powi(n)").unwrap();
+        let t = generic(&e).to_string().replace(' ', "");
+        assert!(t.contains("__gearbox_law::powi(w,40)"), "{t}");
+        assert!(t.contains("__gearbox_law::powi(w,n)"), "{t}");
         // An exponent that is not a number is a value of D.
         let e: Expr = syn::parse_str("d.powf(n - 1.0)").unwrap();
         let t = generic(&e).to_string().replace(' ', "");

@@ -181,13 +181,6 @@ pub use equilibrium::{
 pub use error::AnalysisError;
 pub use hybrid::switching::{describe_mode, natural_mode};
 pub use linalg::eigenvalues::eigenvalues;
-pub use model::stuck_constraints::{ModeStructure, mode_structure, structure_in_mode};
-pub use model::switching_terms::{SwitchingTerm, switching_terms};
-pub use operating_point::{
-    ModeRequest, OperatingPointKind, OperatingPointOptions, SteadyAcceleration, TimeRun,
-    check_mode_holds, equilibrium_point, mode_map, operating_point as find_operating_point,
-    phase_name, steady_acceleration,
-};
 pub use linear::bode::{Bode, Resonance, auto_grid, bode, log_grid};
 pub use linear::damp::{PoleDamping, damp, dominant, dominant_by_report_method, dominant_pair};
 pub use linear::frequency_response::{FrequencyResponse, dc_gains, pole_grid};
@@ -211,6 +204,13 @@ pub use linear::sensitivity::{
 pub use linear::sensitivity_in_mode::modal_sensitivity_in;
 pub use linear::step_response::{StepResponse, matlab_step_grid, report_step, step_response, zoh};
 pub use linear::transfer_function::TransferFunction;
+pub use model::stuck_constraints::{ModeStructure, mode_structure, structure_in_mode};
+pub use model::switching_terms::{SwitchingTerm, switching_terms};
+pub use operating_point::{
+    ModeRequest, OperatingPointKind, OperatingPointOptions, SteadyAcceleration, TimeRun,
+    check_mode_holds, equilibrium_point, mode_map, operating_point as find_operating_point,
+    phase_name, steady_acceleration,
+};
 
 // --- periodic steady states ---
 pub use periodic::mesh_response::{DteOptions, DtePoint, dte_sweep, frozen_state};

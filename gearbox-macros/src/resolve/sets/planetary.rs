@@ -263,8 +263,7 @@ pub(in crate::resolve) fn planetary(
                     format!("cosine of the pressure angle of `{name}`"),
                     Some(format!("cos_alpha_{name}")),
                 );
-                train.values[ca].text =
-                    format!("cos({})", expr::expr_text(&a));
+                train.values[ca].text = format!("cos({})", expr::expr_text(&a));
                 let ca = train.value_sym(ca);
                 let mut elements = Vec::new();
                 for (k, &p) in planets.iter().enumerate() {

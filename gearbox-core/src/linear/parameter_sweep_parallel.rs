@@ -52,7 +52,7 @@ pub fn parameter_sweep_parallel<M: Model<N>, const N: usize>(
 }
 
 /// [`parameter_sweep_parallel`] in the mode `mode` fixes (see
-/// [`parameter_sweep_in`](super::parameter_sweep::parameter_sweep_in)).
+/// [`parameter_sweep_in`]).
 ///
 /// Errors: as [`parameter_sweep_parallel`].
 #[allow(clippy::too_many_arguments)]

@@ -24,7 +24,7 @@ use crate::operating_point::{ModeRequest, equilibrium_point};
 /// is in, with the phases `request` fixes; the mode is returned with the result.
 ///
 /// Errors: as [`modal_sensitivity`](super::sensitivity::modal_sensitivity), the mode errors
-/// of [`equilibrium_point`], and [`AnalysisError::InvalidArgument`] for a mode whose stuck
+/// of [`equilibrium_point()`], and [`AnalysisError::InvalidArgument`] for a mode whose stuck
 /// constraints depend on a parameter.
 pub fn modal_sensitivity_in<M: Model<N>, const N: usize>(
     model: &M,

@@ -7,7 +7,7 @@
 //! `u[Variant::INPUT_TORQUE]`) and asks [`verify_rhs`] to
 //! compare it with the generated right-hand side at many random samples;
 //! [`verify_jacobian`] does the same for a hand-derived Jacobian `∂f/∂x` against the exact
-//! dual-number one ([`jacobian_x`]). The [`VerifyReport`] names every equation (and, for
+//! dual-number one ([`jacobian_x`](crate::jacobian_x)). The [`VerifyReport`] names every equation (and, for
 //! the Jacobian, every variable) whose worst mismatch exceeds the tolerance, and the sample
 //! where it was worst.
 //!
@@ -160,7 +160,7 @@ where
     Ok(VerifyReport::new::<M, N>(Compared::Rhs, equations, opts))
 }
 
-/// Compare the exact Jacobian `∂f/∂x` of `model` ([`jacobian_x`], dual numbers) with a
+/// Compare the exact Jacobian `∂f/∂x` of `model` ([`jacobian_x`](crate::jacobian_x), dual numbers) with a
 /// hand-derived one, `hand(params, x, u)[i][j] = ∂fᵢ/∂xⱼ` (row `i` = the equation of
 /// `M::STATES[i]`, column `j` = the variable `M::STATES[j]`), entry by entry at the same
 /// samples as [`verify_rhs`]. One [`EquationCheck`] per entry, row-major, each with its
